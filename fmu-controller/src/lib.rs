@@ -1,0 +1,1 @@
+//! The tracking controller (MODEL.md section 3).

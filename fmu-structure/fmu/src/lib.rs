@@ -1,0 +1,1 @@
+// exports: wired once the FMI layer lands

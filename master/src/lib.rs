@@ -1,0 +1,1 @@
+//! The srths master library.

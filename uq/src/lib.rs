@@ -1,0 +1,1 @@
+//! Uncertainty quantification for srths campaigns (MODEL.md sections 6 and 7).
