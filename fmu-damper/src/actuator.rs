@@ -1,7 +1,7 @@
 //! The servo-hydraulic actuator, G(s) = b0 / (s^2 + a1 s + a0), from the command u (m) to the
 //! piston displacement x_m (m).
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::{Complex, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 use srths_numerics::rk4_step;
 
@@ -23,6 +23,44 @@ impl ActuatorModel {
         a1: 267.0,
         a0: 3060.0,
     };
+
+    /// Checks that b0, a1 and a0 are finite and positive (a stable, minimum-phase actuator with
+    /// a positive gain); the error names the coefficient.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, value) in [("b0", self.b0), ("a1", self.a1), ("a0", self.a0)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(format!(
+                    "actuator coefficient {name} must be finite and positive, got {value}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Static gain G(0) = b0 / a0 (dimensionless, m/m).
+    pub fn dc_gain(&self) -> f64 {
+        self.b0 / self.a0
+    }
+
+    /// The two poles of G (rad/s), the roots of s^2 + a1 s + a0, as complex numbers (the slower
+    /// one first when they are real; the paper's actuator has about -12.0 and -255 rad/s).
+    pub fn poles(&self) -> [Complex<f64>; 2] {
+        let half = -0.5 * self.a1;
+        let disc = half * half - self.a0;
+        if disc >= 0.0 {
+            // Vieta for the small root avoids the cancellation in half + sqrt(disc).
+            let fast = half - disc.sqrt();
+            [Complex::new(self.a0 / fast, 0.0), Complex::new(fast, 0.0)]
+        } else {
+            let im = (-disc).sqrt();
+            [Complex::new(half, im), Complex::new(half, -im)]
+        }
+    }
+
+    /// Frequency response G(j omega) at the angular frequency `omega` (rad/s).
+    pub fn frequency_response(&self, omega: f64) -> Complex<f64> {
+        Complex::new(self.b0, 0.0) / Complex::new(self.a0 - omega * omega, self.a1 * omega)
+    }
 
     /// State-space form of G: state [x_m (m), x_m' (m/s)], dz/dt = A z + B u.
     pub fn state_space(&self) -> (Matrix2<f64>, Vector2<f64>) {
