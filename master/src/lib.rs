@@ -1,1 +1,3 @@
 //! The srths master library.
+
+pub mod importer;

@@ -1,0 +1,806 @@
+//! A running FMU instance: the safe life cycle of FMI 2.0 Co-Simulation around the C functions.
+//!
+//! Status policy: `fmi2OK` is `Ok`; `fmi2Warning` is logged (level warn, with the FMU's messages)
+//! and returned as `Ok`, since the standard says the computation may go on; `fmi2Discard`,
+//! `fmi2Error`, `fmi2Pending` (asynchronous stepping is not used) and `fmi2Fatal` are `Err`
+//! naming the instance, the function and the messages the FMU logged during the call. After
+//! `fmi2Fatal` the instance refuses every further call and is not freed (the standard forbids
+//! calling the FMU again), so its memory is leaked on purpose.
+//!
+//! The value accessors and `do_step` do not allocate on success: they check slice lengths and
+//! call the FMU directly; only error reports allocate.
+
+use std::ffi::{CString, c_char, c_int};
+use std::mem::ManuallyDrop;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::error::{ImportError, Status};
+use super::ffi;
+use super::fmu::Shared;
+use super::library::{Functions, c_text};
+use super::logger::InstanceEnv;
+use super::model_description::{ModelDescription, ValueReference};
+
+/// Booleans are converted between `bool` and `fmi2Boolean` through a stack buffer of this many
+/// values; longer slices are passed in several calls (each value is independent in FMI).
+const BOOLEAN_CHUNK: usize = 64;
+
+static NEXT_INSTANCE_ID: AtomicU64 = AtomicU64::new(1);
+
+/// A saved FMU state (fmi2GetFMUstate), valid only for the instance that made it. Free it with
+/// [`Instance::free_fmu_state`]; states still held when the instance is dropped are freed then.
+pub struct FmuState {
+    pointer: ffi::Fmi2FmuState,
+    owner: u64,
+}
+
+// SAFETY: an FmuState is an opaque token only dereferenced by its owner instance, which checks
+// ownership and is itself Send.
+unsafe impl Send for FmuState {}
+
+/// `fmi2StatusKind`: what the status queries ask about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(i32)]
+pub enum StatusKind {
+    DoStepStatus = 0,
+    PendingStatus = 1,
+    LastSuccessfulTime = 2,
+    Terminated = 3,
+}
+
+/// One FMU instance (fmi2Component). Owns an `Arc` to its FMU's library and folder, so it may
+/// outlive the `Fmu` it came from. `Send` but not `Sync`: one thread at a time drives it.
+pub struct Instance {
+    component: ffi::Fmi2Component,
+    shared: Arc<Shared>,
+    /// Read by the FMU through `callbacks.component_environment`; must outlive `component`
+    /// (dropped by hand after fmi2FreeInstance, leaked after fmi2Fatal).
+    env: ManuallyDrop<Box<InstanceEnv>>,
+    /// The FMU may keep this pointer until fmi2FreeInstance (dropped like `env`).
+    callbacks: ManuallyDrop<Box<ffi::Fmi2CallbackFunctions>>,
+    name: String,
+    id: u64,
+    fatal: bool,
+    live_states: Vec<ffi::Fmi2FmuState>,
+}
+
+// SAFETY: FMI 2.0 lets the importer call an instance from any thread as long as calls are not
+// concurrent; `&mut self` on every call and the absence of `Sync` guarantee that.
+unsafe impl Send for Instance {}
+
+impl Instance {
+    pub(crate) fn new(
+        shared: Arc<Shared>,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Result<Instance, ImportError> {
+        let fmu = shared.label.clone();
+        let argument = |what: &str| ImportError::Argument {
+            instance: instance_name.to_owned(),
+            function: "fmi2Instantiate",
+            message: format!("{what} contains a NUL byte"),
+        };
+        let c_name = CString::new(instance_name).map_err(|_| argument("the instance name"))?;
+        let c_guid = CString::new(shared.model_description.guid.as_str())
+            .map_err(|_| argument("the GUID"))?;
+        let c_resources = CString::new(shared.resource_location.as_str())
+            .map_err(|_| argument("the resource location"))?;
+        let env = InstanceEnv::new(instance_name);
+        let callbacks = Box::new(ffi::Fmi2CallbackFunctions {
+            logger: Some(ffi::srths_fmi2_logger),
+            allocate_memory: Some(libc::calloc),
+            free_memory: Some(libc::free),
+            step_finished: None,
+            component_environment: &*env as *const InstanceEnv as *mut _,
+        });
+        let mark = env.mark();
+        // SAFETY: all strings are valid for the call; callbacks and env are boxed and kept by the
+        // Instance until after fmi2FreeInstance.
+        let component = unsafe {
+            (shared.library.functions.instantiate)(
+                c_name.as_ptr(),
+                ffi::FMI2_CO_SIMULATION,
+                c_guid.as_ptr(),
+                c_resources.as_ptr(),
+                &*callbacks,
+                ffi::FMI2_FALSE,
+                fmi2_boolean(logging_on),
+            )
+        };
+        if component.is_null() {
+            return Err(ImportError::Instantiate {
+                fmu,
+                instance: instance_name.to_owned(),
+                messages: env.messages_since(mark),
+            });
+        }
+        Ok(Instance {
+            component,
+            shared,
+            env: ManuallyDrop::new(env),
+            callbacks: ManuallyDrop::new(callbacks),
+            name: instance_name.to_owned(),
+            id: NEXT_INSTANCE_ID.fetch_add(1, Ordering::Relaxed),
+            fatal: false,
+            live_states: Vec::new(),
+        })
+    }
+
+    /// The instance name given to `Fmu::instantiate`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn model_description(&self) -> &ModelDescription {
+        &self.shared.model_description
+    }
+
+    fn functions(&self) -> &Functions {
+        &self.shared.library.functions
+    }
+
+    /// Refuses calls after fmi2Fatal; returns the log mark to check the call against.
+    #[inline]
+    fn begin(&self, function: &'static str) -> Result<u64, ImportError> {
+        if self.fatal {
+            return Err(ImportError::AfterFatal {
+                instance: self.name.clone(),
+                function,
+            });
+        }
+        Ok(self.env.mark())
+    }
+
+    /// Applies the status policy (module documentation) to a returned status.
+    #[inline]
+    fn finish(&mut self, function: &'static str, raw: c_int, mark: u64) -> Result<(), ImportError> {
+        match Status::from_raw(raw) {
+            Status::Ok => Ok(()),
+            Status::Warning => {
+                log::warn!(
+                    "instance \"{}\": {function} returned fmi2Warning; {}",
+                    self.name,
+                    self.env.messages_since(mark)
+                );
+                Ok(())
+            }
+            status => {
+                if status == Status::Fatal {
+                    self.fatal = true;
+                }
+                Err(ImportError::Call {
+                    instance: self.name.clone(),
+                    function,
+                    status,
+                    messages: self.env.messages_since(mark),
+                })
+            }
+        }
+    }
+
+    fn check_lengths(
+        &self,
+        function: &'static str,
+        references: usize,
+        values: usize,
+    ) -> Result<(), ImportError> {
+        if references == values {
+            Ok(())
+        } else {
+            Err(ImportError::Argument {
+                instance: self.name.clone(),
+                function,
+                message: format!("{references} value references but {values} values"),
+            })
+        }
+    }
+
+    /// fmi2SetDebugLogging: switches the FMU's logging on or off for `categories` (all if empty).
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetDebugLogging";
+        let owned = categories
+            .iter()
+            .map(|c| CString::new(*c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|_| ImportError::Argument {
+                instance: self.name.clone(),
+                function: FUNCTION,
+                message: "a category contains a NUL byte".to_owned(),
+            })?;
+        let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; pointers are valid for the call.
+        let raw = unsafe {
+            (self.functions().set_debug_logging)(
+                self.component,
+                fmi2_boolean(on),
+                pointers.len(),
+                pointers.as_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2SetupExperiment without tolerance: `start` and optional `stop` in s.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ImportError> {
+        self.setup_experiment_with_tolerance(None, start, stop)
+    }
+
+    /// fmi2SetupExperiment with an optional relative tolerance (1) and times in s.
+    pub fn setup_experiment_with_tolerance(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetupExperiment";
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live.
+        let raw = unsafe {
+            (self.functions().setup_experiment)(
+                self.component,
+                fmi2_boolean(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
+                start,
+                fmi2_boolean(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    fn component_call(
+        &mut self,
+        function: &'static str,
+        pick: fn(&Functions) -> ffi::ComponentOnly,
+    ) -> Result<(), ImportError> {
+        let mark = self.begin(function)?;
+        let f = pick(self.functions());
+        // SAFETY: component is live; f takes only the component.
+        let raw = unsafe { f(self.component) };
+        self.finish(function, raw, mark)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), ImportError> {
+        self.component_call("fmi2EnterInitializationMode", |f| f.enter_initialization_mode)
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), ImportError> {
+        self.component_call("fmi2ExitInitializationMode", |f| f.exit_initialization_mode)
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<(), ImportError> {
+        self.component_call("fmi2Terminate", |f| f.terminate)
+    }
+
+    /// fmi2Reset: back to the state right after instantiation.
+    pub fn reset(&mut self) -> Result<(), ImportError> {
+        self.component_call("fmi2Reset", |f| f.reset)
+    }
+
+    /// fmi2SetReal; values in the variables' units. Does not allocate on success.
+    pub fn set_real(
+        &mut self,
+        references: &[ValueReference],
+        values: &[f64],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetReal";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; both arrays hold references.len() elements.
+        let raw = unsafe {
+            (self.functions().set_real)(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                values.as_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2GetReal into `values`. Does not allocate on success.
+    pub fn get_real(
+        &mut self,
+        references: &[ValueReference],
+        values: &mut [f64],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2GetReal";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; both arrays hold references.len() elements.
+        let raw = unsafe {
+            (self.functions().get_real)(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                values.as_mut_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2SetInteger (also for Enumeration variables).
+    pub fn set_integer(
+        &mut self,
+        references: &[ValueReference],
+        values: &[i32],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetInteger";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; fmi2Integer is int (i32); both arrays have the same length.
+        let raw = unsafe {
+            (self.functions().set_integer)(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                values.as_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2GetInteger into `values`.
+    pub fn get_integer(
+        &mut self,
+        references: &[ValueReference],
+        values: &mut [i32],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2GetInteger";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: as in set_integer.
+        let raw = unsafe {
+            (self.functions().get_integer)(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                values.as_mut_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(
+        &mut self,
+        references: &[ValueReference],
+        values: &[bool],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetBoolean";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let mut buffer = [ffi::FMI2_FALSE; BOOLEAN_CHUNK];
+        for (refs, vals) in references
+            .chunks(BOOLEAN_CHUNK)
+            .zip(values.chunks(BOOLEAN_CHUNK))
+        {
+            for (slot, &value) in buffer.iter_mut().zip(vals) {
+                *slot = fmi2_boolean(value);
+            }
+            let mark = self.begin(FUNCTION)?;
+            // SAFETY: component is live; buffer holds at least refs.len() values.
+            let raw = unsafe {
+                (self.functions().set_boolean)(
+                    self.component,
+                    refs.as_ptr(),
+                    refs.len(),
+                    buffer.as_ptr(),
+                )
+            };
+            self.finish(FUNCTION, raw, mark)?;
+        }
+        Ok(())
+    }
+
+    /// fmi2GetBoolean into `values`.
+    pub fn get_boolean(
+        &mut self,
+        references: &[ValueReference],
+        values: &mut [bool],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2GetBoolean";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let mut buffer = [ffi::FMI2_FALSE; BOOLEAN_CHUNK];
+        for (refs, vals) in references
+            .chunks(BOOLEAN_CHUNK)
+            .zip(values.chunks_mut(BOOLEAN_CHUNK))
+        {
+            let mark = self.begin(FUNCTION)?;
+            // SAFETY: component is live; buffer has room for refs.len() values.
+            let raw = unsafe {
+                (self.functions().get_boolean)(
+                    self.component,
+                    refs.as_ptr(),
+                    refs.len(),
+                    buffer.as_mut_ptr(),
+                )
+            };
+            self.finish(FUNCTION, raw, mark)?;
+            for (value, &slot) in vals.iter_mut().zip(&buffer) {
+                *value = slot != ffi::FMI2_FALSE;
+            }
+        }
+        Ok(())
+    }
+
+    /// fmi2SetString (allocates: the strings are copied to C strings).
+    pub fn set_string(
+        &mut self,
+        references: &[ValueReference],
+        values: &[&str],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetString";
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let owned = values
+            .iter()
+            .map(|v| CString::new(*v))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|_| ImportError::Argument {
+                instance: self.name.clone(),
+                function: FUNCTION,
+                message: "a value contains a NUL byte".to_owned(),
+            })?;
+        let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; pointers are valid C strings for the call.
+        let raw = unsafe {
+            (self.functions().set_string)(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                pointers.as_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2GetString, copied (the FMU's buffers are only valid until its next call).
+    pub fn get_string(&mut self, references: &[ValueReference]) -> Result<Vec<String>, ImportError> {
+        const FUNCTION: &str = "fmi2GetString";
+        let mut pointers: Vec<ffi::Fmi2String> = vec![std::ptr::null(); references.len()];
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; pointers has room for references.len() values.
+        let raw = unsafe {
+            (self.functions().get_string)(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                pointers.as_mut_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)?;
+        // SAFETY: after fmi2OK each pointer is a valid C string (or null) until the next call.
+        Ok(pointers.iter().map(|&p| unsafe { c_text(p) }).collect())
+    }
+
+    /// fmi2DoStep from `t` over `h` (s), with noSetFMUStatePriorToCurrentPoint = true (the master
+    /// never rolls back behind the current time). Does not allocate on success.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ImportError> {
+        self.do_step_with_rollback(t, h, false)
+    }
+
+    /// fmi2DoStep; `may_roll_back` = true tells the FMU the master may later restore a state
+    /// saved before `t` (noSetFMUStatePriorToCurrentPoint = false).
+    pub fn do_step_with_rollback(
+        &mut self,
+        t: f64,
+        h: f64,
+        may_roll_back: bool,
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2DoStep";
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live.
+        let raw = unsafe {
+            (self.functions().do_step)(self.component, t, h, fmi2_boolean(!may_roll_back))
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2CancelStep (only meaningful for asynchronous stepping).
+    pub fn cancel_step(&mut self) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2CancelStep";
+        let f = self.state_function(|f| f.cancel_step, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live.
+        let raw = unsafe { f(self.component) };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2GetStatus.
+    pub fn get_status(&mut self, kind: StatusKind) -> Result<Status, ImportError> {
+        const FUNCTION: &str = "fmi2GetStatus";
+        let f = self.state_function(|f| f.get_status, FUNCTION)?;
+        let mut value: ffi::Fmi2StatusRaw = 0;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; value is a valid out pointer.
+        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(Status::from_raw(value))
+    }
+
+    /// fmi2GetRealStatus; `StatusKind::LastSuccessfulTime` gives the time (s) a failed
+    /// fmi2DoStep reached.
+    pub fn get_real_status(&mut self, kind: StatusKind) -> Result<f64, ImportError> {
+        const FUNCTION: &str = "fmi2GetRealStatus";
+        let f = self.state_function(|f| f.get_real_status, FUNCTION)?;
+        let mut value = f64::NAN;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; value is a valid out pointer.
+        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(value)
+    }
+
+    /// fmi2GetIntegerStatus.
+    pub fn get_integer_status(&mut self, kind: StatusKind) -> Result<i32, ImportError> {
+        const FUNCTION: &str = "fmi2GetIntegerStatus";
+        let f = self.state_function(|f| f.get_integer_status, FUNCTION)?;
+        let mut value: c_int = 0;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; value is a valid out pointer.
+        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(value)
+    }
+
+    /// fmi2GetBooleanStatus; `StatusKind::Terminated` tells whether the slave wants to stop.
+    pub fn get_boolean_status(&mut self, kind: StatusKind) -> Result<bool, ImportError> {
+        const FUNCTION: &str = "fmi2GetBooleanStatus";
+        let f = self.state_function(|f| f.get_boolean_status, FUNCTION)?;
+        let mut value: ffi::Fmi2Boolean = ffi::FMI2_FALSE;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; value is a valid out pointer.
+        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(value != ffi::FMI2_FALSE)
+    }
+
+    /// fmi2GetStringStatus (`StatusKind::PendingStatus`: what an asynchronous step is doing).
+    pub fn get_string_status(&mut self, kind: StatusKind) -> Result<String, ImportError> {
+        const FUNCTION: &str = "fmi2GetStringStatus";
+        let f = self.state_function(|f| f.get_string_status, FUNCTION)?;
+        let mut value: ffi::Fmi2String = std::ptr::null();
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; value is a valid out pointer.
+        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(FUNCTION, raw, mark)?;
+        // SAFETY: after fmi2OK, value is null or a valid C string until the next call.
+        Ok(unsafe { c_text(value) })
+    }
+
+    /// fmi2GetDirectionalDerivative: `sensitivity` = J * `seed`, J = d unknowns / d knowns.
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2GetDirectionalDerivative";
+        self.check_lengths(FUNCTION, knowns.len(), seed.len())?;
+        self.check_lengths(FUNCTION, unknowns.len(), sensitivity.len())?;
+        let f = self.state_function(|f| f.get_directional_derivative, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; the array pairs have matching lengths.
+        let raw = unsafe {
+            f(
+                self.component,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                sensitivity.as_mut_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2SetRealInputDerivatives: the `orders[i]`-th time derivative of input `references[i]`.
+    pub fn set_real_input_derivatives(
+        &mut self,
+        references: &[ValueReference],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetRealInputDerivatives";
+        self.check_lengths(FUNCTION, references.len(), orders.len())?;
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let f = self.state_function(|f| f.set_real_input_derivatives, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; the three arrays have the same length.
+        let raw = unsafe {
+            f(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2GetRealOutputDerivatives: the `orders[i]`-th time derivative of output `references[i]`.
+    pub fn get_real_output_derivatives(
+        &mut self,
+        references: &[ValueReference],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2GetRealOutputDerivatives";
+        self.check_lengths(FUNCTION, references.len(), orders.len())?;
+        self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let f = self.state_function(|f| f.get_real_output_derivatives, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; the three arrays have the same length.
+        let raw = unsafe {
+            f(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                orders.as_ptr(),
+                values.as_mut_ptr(),
+            )
+        };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// An optional FMI function, or an error naming its missing symbol.
+    fn state_function<T: Copy>(
+        &self,
+        pick: fn(&Functions) -> Option<T>,
+        symbol: &'static str,
+    ) -> Result<T, ImportError> {
+        self.shared.library.require(pick(self.functions()), symbol)
+    }
+
+    fn check_owner(&self, state: &FmuState, function: &'static str) -> Result<(), ImportError> {
+        if state.owner == self.id {
+            Ok(())
+        } else {
+            Err(ImportError::Argument {
+                instance: self.name.clone(),
+                function,
+                message: "the FMU state belongs to another instance".to_owned(),
+            })
+        }
+    }
+
+    fn adopt(&mut self, pointer: ffi::Fmi2FmuState) -> FmuState {
+        self.live_states.push(pointer);
+        FmuState {
+            pointer,
+            owner: self.id,
+        }
+    }
+
+    /// fmi2GetFMUstate: saves a copy of the instance's complete state.
+    pub fn get_fmu_state(&mut self) -> Result<FmuState, ImportError> {
+        const FUNCTION: &str = "fmi2GetFMUstate";
+        let f = self.state_function(|f| f.get_fmu_state, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        let mut pointer: ffi::Fmi2FmuState = std::ptr::null_mut();
+        // SAFETY: component is live; a null *state asks the FMU for a new state.
+        let raw = unsafe { f(self.component, &mut pointer) };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(self.adopt(pointer))
+    }
+
+    /// fmi2SetFMUstate: restores a state saved by this instance.
+    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2SetFMUstate";
+        let f = self.state_function(|f| f.set_fmu_state, FUNCTION)?;
+        self.check_owner(state, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: component is live; the state is this instance's and not yet freed.
+        let raw = unsafe { f(self.component, state.pointer) };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2FreeFMUstate.
+    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<(), ImportError> {
+        const FUNCTION: &str = "fmi2FreeFMUstate";
+        let f = self.state_function(|f| f.free_fmu_state, FUNCTION)?;
+        self.check_owner(&state, FUNCTION)?;
+        self.live_states.retain(|&p| p != state.pointer);
+        let mark = self.begin(FUNCTION)?;
+        let mut pointer = state.pointer;
+        // SAFETY: component is live; the state is this instance's, freed once.
+        let raw = unsafe { f(self.component, &mut pointer) };
+        self.finish(FUNCTION, raw, mark)
+    }
+
+    /// fmi2SerializedFMUstateSize + fmi2SerializeFMUstate: the state as bytes.
+    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, ImportError> {
+        const SIZE: &str = "fmi2SerializedFMUstateSize";
+        const FUNCTION: &str = "fmi2SerializeFMUstate";
+        let size_of = self.state_function(|f| f.serialized_fmu_state_size, SIZE)?;
+        let serialize = self.state_function(|f| f.serialize_fmu_state, FUNCTION)?;
+        self.check_owner(state, FUNCTION)?;
+        let mark = self.begin(SIZE)?;
+        let mut size = 0usize;
+        // SAFETY: component is live; the state is this instance's.
+        let raw = unsafe { size_of(self.component, state.pointer, &mut size) };
+        self.finish(SIZE, raw, mark)?;
+        let mut bytes = vec![0u8; size];
+        let mark = self.begin(FUNCTION)?;
+        // SAFETY: bytes has exactly `size` bytes.
+        let raw = unsafe {
+            serialize(
+                self.component,
+                state.pointer,
+                bytes.as_mut_ptr().cast::<c_char>(),
+                size,
+            )
+        };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(bytes)
+    }
+
+    /// fmi2DeSerializeFMUstate: a state of this instance from bytes made by
+    /// `serialize_fmu_state` (of any instance of the same FMU).
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, ImportError> {
+        const FUNCTION: &str = "fmi2DeSerializeFMUstate";
+        let f = self.state_function(|f| f.de_serialize_fmu_state, FUNCTION)?;
+        let mark = self.begin(FUNCTION)?;
+        let mut pointer: ffi::Fmi2FmuState = std::ptr::null_mut();
+        // SAFETY: component is live; bytes is valid for bytes.len() bytes.
+        let raw = unsafe {
+            f(
+                self.component,
+                bytes.as_ptr().cast::<c_char>(),
+                bytes.len(),
+                &mut pointer,
+            )
+        };
+        self.finish(FUNCTION, raw, mark)?;
+        Ok(self.adopt(pointer))
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        self.shared.live_instances.fetch_sub(1, Ordering::AcqRel);
+        if self.fatal {
+            log::error!(
+                "instance \"{}\" returned fmi2Fatal earlier: not calling fmi2FreeInstance (its \
+                 memory is leaked)",
+                self.name
+            );
+            // The FMU may still use the callbacks and environment: they are leaked too (never
+            // dropped from their ManuallyDrop).
+            return;
+        }
+        if let Some(free_state) = self.functions().free_fmu_state {
+            for mut pointer in std::mem::take(&mut self.live_states) {
+                // SAFETY: component is live; each pointer is a state of it not yet freed.
+                unsafe {
+                    free_state(self.component, &mut pointer);
+                }
+            }
+        }
+        // SAFETY: component is live and freed exactly once; callbacks and env outlive the call.
+        unsafe {
+            (self.functions().free_instance)(self.component);
+        }
+        // SAFETY: the FMU has released the instance; neither box is used again.
+        unsafe {
+            ManuallyDrop::drop(&mut self.callbacks);
+            ManuallyDrop::drop(&mut self.env);
+        }
+    }
+}
+
+fn fmi2_boolean(value: bool) -> ffi::Fmi2Boolean {
+    if value {
+        ffi::FMI2_TRUE
+    } else {
+        ffi::FMI2_FALSE
+    }
+}

@@ -1,0 +1,263 @@
+//! Loading an FMU's shared library with dlopen and resolving the FMI 2.0 Co-Simulation functions.
+
+use std::ffi::{CStr, CString, c_void};
+use std::path::{Path, PathBuf};
+
+use super::error::ImportError;
+use super::ffi;
+
+/// The 34 functions of FMI 2.0 Co-Simulation. Those an FMU may legitimately lack (because its
+/// capability flags say it does not support them) are `Option`s; calling one that is absent
+/// returns `ImportError::MissingSymbol`.
+pub struct Functions {
+    pub get_types_platform: ffi::GetTypesPlatform,
+    pub get_version: ffi::GetVersion,
+    pub set_debug_logging: ffi::SetDebugLogging,
+    pub instantiate: ffi::Instantiate,
+    pub free_instance: ffi::FreeInstance,
+    pub setup_experiment: ffi::SetupExperiment,
+    pub enter_initialization_mode: ffi::ComponentOnly,
+    pub exit_initialization_mode: ffi::ComponentOnly,
+    pub terminate: ffi::ComponentOnly,
+    pub reset: ffi::ComponentOnly,
+    pub get_real: ffi::GetReal,
+    pub get_integer: ffi::GetInteger,
+    pub get_boolean: ffi::GetBoolean,
+    pub get_string: ffi::GetString,
+    pub set_real: ffi::SetReal,
+    pub set_integer: ffi::SetInteger,
+    pub set_boolean: ffi::SetBoolean,
+    pub set_string: ffi::SetString,
+    pub do_step: ffi::DoStep,
+    pub get_fmu_state: Option<ffi::GetFmuState>,
+    pub set_fmu_state: Option<ffi::SetFmuState>,
+    pub free_fmu_state: Option<ffi::FreeFmuState>,
+    pub serialized_fmu_state_size: Option<ffi::SerializedFmuStateSize>,
+    pub serialize_fmu_state: Option<ffi::SerializeFmuState>,
+    pub de_serialize_fmu_state: Option<ffi::DeSerializeFmuState>,
+    pub get_directional_derivative: Option<ffi::GetDirectionalDerivative>,
+    pub set_real_input_derivatives: Option<ffi::SetRealInputDerivatives>,
+    pub get_real_output_derivatives: Option<ffi::GetRealOutputDerivatives>,
+    pub cancel_step: Option<ffi::ComponentOnly>,
+    pub get_status: Option<ffi::GetStatus>,
+    pub get_real_status: Option<ffi::GetRealStatus>,
+    pub get_integer_status: Option<ffi::GetIntegerStatus>,
+    pub get_boolean_status: Option<ffi::GetBooleanStatus>,
+    pub get_string_status: Option<ffi::GetStringStatus>,
+}
+
+/// A dlopen handle, dlclose'd on drop.
+struct Handle(*mut c_void);
+
+impl Drop for Handle {
+    fn drop(&mut self) {
+        // SAFETY: the pointer came from a successful dlopen and is closed once. Instances hold an
+        // Arc to their Library, so every fmi2FreeInstance has run before this.
+        unsafe {
+            libc::dlclose(self.0);
+        }
+    }
+}
+
+/// A loaded FMU binary with its resolved functions.
+pub struct Library {
+    _handle: Handle,
+    path: PathBuf,
+    label: String,
+    pub functions: Functions,
+}
+
+// SAFETY: the dlopen handle and the resolved function pointers are immutable after loading and
+// may be used from any thread; whether the FMU's functions are safe to call concurrently is the
+// concern of `Instance` (Send, not Sync).
+unsafe impl Send for Library {}
+unsafe impl Sync for Library {}
+
+impl Library {
+    /// dlopens `path` and resolves the FMI functions; `label` names the FMU in errors.
+    pub fn load(path: &Path, label: &str) -> Result<Library, ImportError> {
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| {
+            ImportError::Load {
+                fmu: label.to_owned(),
+                path: path.to_owned(),
+                message: "the path contains a NUL byte".to_owned(),
+            }
+        })?;
+        // SAFETY: c_path is a valid C string; the flags are standard.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            return Err(ImportError::Load {
+                fmu: label.to_owned(),
+                path: path.to_owned(),
+                message: last_dl_error(),
+            });
+        }
+        let handle = Handle(handle);
+        let functions = Resolver {
+            handle: &handle,
+            path,
+            label,
+        }
+        .resolve()?;
+        let library = Library {
+            _handle: handle,
+            path: path.to_owned(),
+            label: label.to_owned(),
+            functions,
+        };
+        library.check_platform()?;
+        Ok(library)
+    }
+
+    /// Rejects binaries built for another FMI version or types platform.
+    fn check_platform(&self) -> Result<(), ImportError> {
+        // SAFETY: both functions take no argument and return a static C string (FMI 2.0 2.1.4).
+        let (platform, version) = unsafe {
+            (
+                c_text((self.functions.get_types_platform)()),
+                c_text((self.functions.get_version)()),
+            )
+        };
+        if platform != "default" {
+            return Err(ImportError::Unsupported {
+                fmu: self.label.clone(),
+                reason: format!(
+                    "fmi2GetTypesPlatform returned \"{platform}\", the standard binary platform is \"default\""
+                ),
+            });
+        }
+        if !version.starts_with("2.") {
+            return Err(ImportError::UnsupportedVersion {
+                fmu: self.label.clone(),
+                found: format!("{version} (fmi2GetVersion of {})", self.path.display()),
+            });
+        }
+        Ok(())
+    }
+
+    /// A symbol that the FMU does not export, as an error naming it.
+    pub fn require<T: Copy>(&self, function: Option<T>, symbol: &'static str) -> Result<T, ImportError> {
+        function.ok_or_else(|| missing_symbol(&self.label, symbol, &self.path))
+    }
+}
+
+/// Looks the FMI functions up in a freshly opened library.
+struct Resolver<'a> {
+    handle: &'a Handle,
+    path: &'a Path,
+    label: &'a str,
+}
+
+impl Resolver<'_> {
+    /// The raw address of `symbol`, or null.
+    fn address(&self, symbol: &'static str) -> *mut c_void {
+        let name = CString::new(symbol).expect("FMI symbol names have no NUL byte");
+        // SAFETY: handle is a live dlopen handle, name a valid C string.
+        unsafe { libc::dlsym(self.handle.0, name.as_ptr()) }
+    }
+
+    fn missing(&self, symbol: &'static str) -> ImportError {
+        missing_symbol(self.label, symbol, self.path)
+    }
+
+    fn resolve(&self) -> Result<Functions, ImportError> {
+        macro_rules! optional {
+            ($symbol:literal, $ty:ty) => {{
+                let address = self.address($symbol);
+                if address.is_null() {
+                    None
+                } else {
+                    // SAFETY: the FMI 2.0 standard fixes the C signature of this symbol to $ty.
+                    Some(unsafe { std::mem::transmute::<*mut c_void, $ty>(address) })
+                }
+            }};
+        }
+        macro_rules! required {
+            ($symbol:literal, $ty:ty) => {
+                optional!($symbol, $ty).ok_or_else(|| self.missing($symbol))?
+            };
+        }
+        Ok(Functions {
+            get_types_platform: required!("fmi2GetTypesPlatform", ffi::GetTypesPlatform),
+            get_version: required!("fmi2GetVersion", ffi::GetVersion),
+            set_debug_logging: required!("fmi2SetDebugLogging", ffi::SetDebugLogging),
+            instantiate: required!("fmi2Instantiate", ffi::Instantiate),
+            free_instance: required!("fmi2FreeInstance", ffi::FreeInstance),
+            setup_experiment: required!("fmi2SetupExperiment", ffi::SetupExperiment),
+            enter_initialization_mode: required!("fmi2EnterInitializationMode", ffi::ComponentOnly),
+            exit_initialization_mode: required!("fmi2ExitInitializationMode", ffi::ComponentOnly),
+            terminate: required!("fmi2Terminate", ffi::ComponentOnly),
+            reset: required!("fmi2Reset", ffi::ComponentOnly),
+            get_real: required!("fmi2GetReal", ffi::GetReal),
+            get_integer: required!("fmi2GetInteger", ffi::GetInteger),
+            get_boolean: required!("fmi2GetBoolean", ffi::GetBoolean),
+            get_string: required!("fmi2GetString", ffi::GetString),
+            set_real: required!("fmi2SetReal", ffi::SetReal),
+            set_integer: required!("fmi2SetInteger", ffi::SetInteger),
+            set_boolean: required!("fmi2SetBoolean", ffi::SetBoolean),
+            set_string: required!("fmi2SetString", ffi::SetString),
+            do_step: required!("fmi2DoStep", ffi::DoStep),
+            get_fmu_state: optional!("fmi2GetFMUstate", ffi::GetFmuState),
+            set_fmu_state: optional!("fmi2SetFMUstate", ffi::SetFmuState),
+            free_fmu_state: optional!("fmi2FreeFMUstate", ffi::FreeFmuState),
+            serialized_fmu_state_size: optional!(
+                "fmi2SerializedFMUstateSize",
+                ffi::SerializedFmuStateSize
+            ),
+            serialize_fmu_state: optional!("fmi2SerializeFMUstate", ffi::SerializeFmuState),
+            de_serialize_fmu_state: optional!("fmi2DeSerializeFMUstate", ffi::DeSerializeFmuState),
+            get_directional_derivative: optional!(
+                "fmi2GetDirectionalDerivative",
+                ffi::GetDirectionalDerivative
+            ),
+            set_real_input_derivatives: optional!(
+                "fmi2SetRealInputDerivatives",
+                ffi::SetRealInputDerivatives
+            ),
+            get_real_output_derivatives: optional!(
+                "fmi2GetRealOutputDerivatives",
+                ffi::GetRealOutputDerivatives
+            ),
+            cancel_step: optional!("fmi2CancelStep", ffi::ComponentOnly),
+            get_status: optional!("fmi2GetStatus", ffi::GetStatus),
+            get_real_status: optional!("fmi2GetRealStatus", ffi::GetRealStatus),
+            get_integer_status: optional!("fmi2GetIntegerStatus", ffi::GetIntegerStatus),
+            get_boolean_status: optional!("fmi2GetBooleanStatus", ffi::GetBooleanStatus),
+            get_string_status: optional!("fmi2GetStringStatus", ffi::GetStringStatus),
+        })
+    }
+
+}
+
+fn missing_symbol(label: &str, symbol: &'static str, path: &Path) -> ImportError {
+    ImportError::MissingSymbol {
+        fmu: label.to_owned(),
+        symbol,
+        path: path.to_owned(),
+    }
+}
+
+/// Copies a C string returned by the FMU (empty if null).
+///
+/// # Safety
+/// `text` is null or a valid NUL-terminated string.
+pub unsafe fn c_text(text: *const std::ffi::c_char) -> String {
+    if text.is_null() {
+        String::new()
+    } else {
+        // SAFETY: guaranteed by the caller.
+        unsafe { CStr::from_ptr(text) }.to_string_lossy().into_owned()
+    }
+}
+
+fn last_dl_error() -> String {
+    // SAFETY: dlerror returns null or a valid C string owned by libc.
+    let message = unsafe { libc::dlerror() };
+    // SAFETY: as above.
+    let text = unsafe { c_text(message) };
+    if text.is_empty() {
+        "dlopen failed without a message".to_owned()
+    } else {
+        text
+    }
+}

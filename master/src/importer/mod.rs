@@ -1,0 +1,31 @@
+//! The generic FMI 2.0 Co-Simulation FMU importer of the srths master.
+//!
+//! Works for any FMI 2.0 CS FMU with a binary for the running platform: [`Fmu::open`] unpacks the
+//! archive into a temporary folder, checks `modelDescription.xml` ([`ModelDescription`]) and loads
+//! `binaries/<platform>/<modelIdentifier>.so`; [`Fmu::instantiate`] makes an [`Instance`] with
+//! the safe life cycle (setup, initialization, get/set, do_step, terminate, reset, FMU states).
+//! Variables are always resolved by name (`real_ref`, `integer_ref`, ...): no value reference is
+//! assumed anywhere.
+//!
+//! Logging: the FMU's messages go through the `log` facade, target `srths::fmu` (the binary
+//! chooses the backend, e.g. env_logger); the last messages of each instance also end up in the
+//! errors of failing calls. Status policy: see [`instance`].
+
+mod archive;
+mod error;
+mod ffi;
+mod fmu;
+pub mod instance;
+mod library;
+mod logger;
+mod model_description;
+
+pub use error::{ImportError, LoggedMessages, Status};
+pub use fmu::Fmu;
+pub use instance::{FmuState, Instance, StatusKind};
+pub use logger::LOG_TARGET;
+pub use model_description::{
+    BaseUnit, Causality, CoSimulation, DefaultExperiment, Initial, ModelDescription,
+    ModelStructure, NamingConvention, Unit, Unknown, ValueReference, Variability, Variable,
+    VariableType,
+};

@@ -1,0 +1,855 @@
+//! `modelDescription.xml` of an FMI 2.0 Co-Simulation FMU: parsed with quick-xml + serde into raw
+//! attribute strings, then checked and converted into typed values with errors that name the
+//! element, the attribute and the FMU.
+
+use std::collections::HashMap;
+
+use serde::Deserialize;
+
+use super::error::ImportError;
+
+/// `fmi2ValueReference`: the FMU's handle of a variable, unique per base type (aliases share one).
+pub type ValueReference = u32;
+
+/// The checked content of a `modelDescription.xml`.
+#[derive(Debug, Clone)]
+pub struct ModelDescription {
+    /// Always "2.0" (anything else is rejected).
+    pub fmi_version: String,
+    pub model_name: String,
+    pub guid: String,
+    pub description: Option<String>,
+    pub generation_tool: Option<String>,
+    pub variable_naming_convention: NamingConvention,
+    pub co_simulation: CoSimulation,
+    pub unit_definitions: Vec<Unit>,
+    pub default_experiment: Option<DefaultExperiment>,
+    /// In document order: index i is the ScalarVariable that ModelStructure calls i + 1.
+    pub variables: Vec<Variable>,
+    pub model_structure: ModelStructure,
+    /// How errors name this FMU (its file name, or what the caller gave to `parse`).
+    source: String,
+    by_name: HashMap<String, usize>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NamingConvention {
+    Flat,
+    Structured,
+}
+
+/// The `<CoSimulation>` element: the model identifier and the capability flags (absent = false).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoSimulation {
+    /// Stem of the binary: binaries/<platform>/<model_identifier>.so
+    pub model_identifier: String,
+    pub needs_execution_tool: bool,
+    pub can_handle_variable_communication_step_size: bool,
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    pub can_run_asynchronuously: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
+/// A `<Unit>` of `<UnitDefinitions>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unit {
+    pub name: String,
+    pub base_unit: Option<BaseUnit>,
+}
+
+/// `<BaseUnit>`: value in SI = factor * value + offset, with the SI exponents given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaseUnit {
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub a: i32,
+    pub k: i32,
+    pub mol: i32,
+    pub cd: i32,
+    pub rad: i32,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+/// `<DefaultExperiment>`; times in s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DefaultExperiment {
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub step_size: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// The base type of a variable with its type-specific attributes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VariableType {
+    /// `unit` is the variable's own or, failing that, its declaredType's.
+    Real {
+        start: Option<f64>,
+        unit: Option<String>,
+        declared_type: Option<String>,
+        /// 1-based index of the state this variable is the derivative of.
+        derivative: Option<usize>,
+    },
+    Integer {
+        start: Option<i32>,
+        declared_type: Option<String>,
+    },
+    Boolean {
+        start: Option<bool>,
+        declared_type: Option<String>,
+    },
+    String {
+        start: Option<String>,
+        declared_type: Option<String>,
+    },
+    Enumeration {
+        start: Option<i32>,
+        declared_type: String,
+    },
+}
+
+impl VariableType {
+    pub fn name(&self) -> &'static str {
+        match self {
+            VariableType::Real { .. } => "Real",
+            VariableType::Integer { .. } => "Integer",
+            VariableType::Boolean { .. } => "Boolean",
+            VariableType::String { .. } => "String",
+            VariableType::Enumeration { .. } => "Enumeration",
+        }
+    }
+}
+
+/// A `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub value_reference: ValueReference,
+    pub description: Option<String>,
+    /// Default `local`.
+    pub causality: Causality,
+    /// Default `continuous`.
+    pub variability: Variability,
+    /// As written; `None` when the attribute is absent (the standard then implies a default).
+    pub initial: Option<Initial>,
+    pub variable_type: VariableType,
+}
+
+impl Variable {
+    /// The Real start value, if the variable is Real and has one.
+    pub fn real_start(&self) -> Option<f64> {
+        match self.variable_type {
+            VariableType::Real { start, .. } => start,
+            _ => None,
+        }
+    }
+
+    /// The unit of a Real variable.
+    pub fn unit(&self) -> Option<&str> {
+        match &self.variable_type {
+            VariableType::Real { unit, .. } => unit.as_deref(),
+            _ => None,
+        }
+    }
+}
+
+/// `<ModelStructure>`: indices are 0-based positions in `ModelDescription::variables`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelStructure {
+    pub outputs: Vec<Unknown>,
+    pub derivatives: Vec<Unknown>,
+    pub initial_unknowns: Vec<Unknown>,
+}
+
+/// An `<Unknown>`: a variable and (if given) the variables it depends on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unknown {
+    pub variable: usize,
+    /// `None`: the attribute is absent (dependence on all knowns must be assumed).
+    pub dependencies: Option<Vec<usize>>,
+}
+
+impl ModelDescription {
+    /// Parses and checks a modelDescription.xml; `source` names the FMU in errors.
+    pub fn parse(xml: &str, source: &str) -> Result<ModelDescription, ImportError> {
+        let raw: RawModelDescription =
+            quick_xml::de::from_str(xml).map_err(|e| ImportError::ModelDescription {
+                fmu: source.to_owned(),
+                message: format!("not a valid fmiModelDescription document: {e}"),
+            })?;
+        Checker { source }.model_description(raw)
+    }
+
+    /// The model identifier of the Co-Simulation interface (the binary's stem).
+    pub fn model_identifier(&self) -> &str {
+        &self.co_simulation.model_identifier
+    }
+
+    /// How errors name this FMU.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// The variable called `name`.
+    pub fn variable(&self, name: &str) -> Result<&Variable, ImportError> {
+        self.by_name
+            .get(name)
+            .map(|&i| &self.variables[i])
+            .ok_or_else(|| ImportError::UnknownVariable {
+                fmu: self.source.clone(),
+                name: name.to_owned(),
+            })
+    }
+
+    /// The value reference of the Real variable `name`.
+    pub fn real_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
+        self.typed_ref(name, "Real")
+    }
+
+    /// The value reference of the Integer variable `name` (Enumerations are not accepted).
+    pub fn integer_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
+        self.typed_ref(name, "Integer")
+    }
+
+    /// The value reference of the Boolean variable `name`.
+    pub fn boolean_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
+        self.typed_ref(name, "Boolean")
+    }
+
+    /// The value reference of the String variable `name`.
+    pub fn string_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
+        self.typed_ref(name, "String")
+    }
+
+    /// The value reference of the Enumeration variable `name` (set and get as Integer).
+    pub fn enumeration_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
+        self.typed_ref(name, "Enumeration")
+    }
+
+    fn typed_ref(&self, name: &str, expected: &'static str) -> Result<ValueReference, ImportError> {
+        let variable = self.variable(name)?;
+        let found = variable.variable_type.name();
+        if found == expected {
+            Ok(variable.value_reference)
+        } else {
+            Err(ImportError::WrongType {
+                fmu: self.source.clone(),
+                name: name.to_owned(),
+                expected,
+                found,
+            })
+        }
+    }
+}
+
+// ---- raw serde structures: every attribute as an optional string, checked afterwards ----
+
+#[derive(Deserialize)]
+struct RawModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: Option<String>,
+    #[serde(rename = "@modelName")]
+    model_name: Option<String>,
+    #[serde(rename = "@guid")]
+    guid: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
+    #[serde(rename = "@generationTool")]
+    generation_tool: Option<String>,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: Option<String>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<RawCoSimulation>,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: Option<RawUnitDefinitions>,
+    #[serde(rename = "TypeDefinitions")]
+    type_definitions: Option<RawTypeDefinitions>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: Option<RawDefaultExperiment>,
+    #[serde(rename = "ModelVariables")]
+    model_variables: Option<RawModelVariables>,
+    #[serde(rename = "ModelStructure")]
+    model_structure: Option<RawModelStructure>,
+}
+
+#[derive(Deserialize)]
+struct RawCoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: Option<String>,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: Option<String>,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: Option<String>,
+    #[serde(rename = "@canInterpolateInputs")]
+    can_interpolate_inputs: Option<String>,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: Option<String>,
+    #[serde(rename = "@canRunAsynchronuously")]
+    can_run_asynchronuously: Option<String>,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: Option<String>,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: Option<String>,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: Option<String>,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: Option<String>,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawUnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    units: Vec<RawUnit>,
+}
+
+#[derive(Deserialize)]
+struct RawUnit {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "BaseUnit")]
+    base_unit: Option<RawBaseUnit>,
+}
+
+#[derive(Deserialize)]
+struct RawBaseUnit {
+    #[serde(rename = "@kg")]
+    kg: Option<String>,
+    #[serde(rename = "@m")]
+    m: Option<String>,
+    #[serde(rename = "@s")]
+    s: Option<String>,
+    #[serde(rename = "@A")]
+    a: Option<String>,
+    #[serde(rename = "@K")]
+    k: Option<String>,
+    #[serde(rename = "@mol")]
+    mol: Option<String>,
+    #[serde(rename = "@cd")]
+    cd: Option<String>,
+    #[serde(rename = "@rad")]
+    rad: Option<String>,
+    #[serde(rename = "@factor")]
+    factor: Option<String>,
+    #[serde(rename = "@offset")]
+    offset: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawTypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    simple_types: Vec<RawSimpleType>,
+}
+
+#[derive(Deserialize)]
+struct RawSimpleType {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<RawTypeReal>,
+}
+
+#[derive(Deserialize)]
+struct RawTypeReal {
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawDefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: Option<String>,
+    #[serde(rename = "@stopTime")]
+    stop_time: Option<String>,
+    #[serde(rename = "@tolerance")]
+    tolerance: Option<String>,
+    #[serde(rename = "@stepSize")]
+    step_size: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    variables: Vec<RawScalarVariable>,
+}
+
+#[derive(Deserialize)]
+struct RawScalarVariable {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@variability")]
+    variability: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<RawTyped>,
+    #[serde(rename = "Integer")]
+    integer: Option<RawTyped>,
+    #[serde(rename = "Boolean")]
+    boolean: Option<RawTyped>,
+    #[serde(rename = "String")]
+    string: Option<RawTyped>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<RawTyped>,
+}
+
+#[derive(Deserialize)]
+struct RawTyped {
+    #[serde(rename = "@start")]
+    start: Option<String>,
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
+    #[serde(rename = "@derivative")]
+    derivative: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Option<RawUnknowns>,
+    #[serde(rename = "Derivatives")]
+    derivatives: Option<RawUnknowns>,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Option<RawUnknowns>,
+}
+
+#[derive(Deserialize)]
+struct RawUnknowns {
+    #[serde(rename = "Unknown", default)]
+    unknowns: Vec<RawUnknown>,
+}
+
+#[derive(Deserialize)]
+struct RawUnknown {
+    #[serde(rename = "@index")]
+    index: Option<String>,
+    #[serde(rename = "@dependencies")]
+    dependencies: Option<String>,
+}
+
+// ---- checking and conversion ----
+
+struct Checker<'a> {
+    source: &'a str,
+}
+
+impl Checker<'_> {
+    fn error(&self, message: String) -> ImportError {
+        ImportError::ModelDescription {
+            fmu: self.source.to_owned(),
+            message,
+        }
+    }
+
+    fn required(&self, value: Option<String>, what: &str) -> Result<String, ImportError> {
+        match value {
+            Some(v) if !v.trim().is_empty() => Ok(v),
+            _ => Err(self.error(format!("{what} is missing"))),
+        }
+    }
+
+    fn parse<T: std::str::FromStr>(
+        &self,
+        value: &Option<String>,
+        what: &str,
+        kind: &str,
+    ) -> Result<Option<T>, ImportError> {
+        value
+            .as_deref()
+            .map(|text| {
+                text.trim()
+                    .parse::<T>()
+                    .map_err(|_| self.error(format!("{what} = \"{text}\" is not {kind}")))
+            })
+            .transpose()
+    }
+
+    fn real(&self, value: &Option<String>, what: &str) -> Result<Option<f64>, ImportError> {
+        self.parse(value, what, "a real number")
+    }
+
+    fn int(&self, value: &Option<String>, what: &str) -> Result<Option<i32>, ImportError> {
+        self.parse(value, what, "a 32-bit integer")
+    }
+
+    fn boolean(&self, value: &Option<String>, what: &str) -> Result<Option<bool>, ImportError> {
+        value
+            .as_deref()
+            .map(|text| match text.trim() {
+                "true" | "1" => Ok(true),
+                "false" | "0" => Ok(false),
+                _ => Err(self.error(format!("{what} = \"{text}\" is not a boolean"))),
+            })
+            .transpose()
+    }
+
+    fn flag(&self, value: &Option<String>, what: &str) -> Result<bool, ImportError> {
+        Ok(self.boolean(value, what)?.unwrap_or(false))
+    }
+
+    fn model_description(&self, raw: RawModelDescription) -> Result<ModelDescription, ImportError> {
+        let fmi_version = self.required(raw.fmi_version, "attribute fmiVersion")?;
+        if fmi_version.trim() != "2.0" {
+            return Err(ImportError::UnsupportedVersion {
+                fmu: self.source.to_owned(),
+                found: fmi_version,
+            });
+        }
+        let model_name = self.required(raw.model_name, "attribute modelName")?;
+        let guid = self.required(raw.guid, "attribute guid")?;
+        let variable_naming_convention = match raw.variable_naming_convention.as_deref() {
+            None | Some("flat") => NamingConvention::Flat,
+            Some("structured") => NamingConvention::Structured,
+            Some(other) => {
+                return Err(self.error(format!(
+                    "variableNamingConvention = \"{other}\" is neither \"flat\" nor \"structured\""
+                )));
+            }
+        };
+        let co_simulation = match raw.co_simulation {
+            Some(cs) => self.co_simulation(cs)?,
+            None => {
+                return Err(ImportError::NotCoSimulation {
+                    fmu: self.source.to_owned(),
+                });
+            }
+        };
+        let unit_definitions = raw
+            .unit_definitions
+            .map(|u| u.units)
+            .unwrap_or_default()
+            .into_iter()
+            .map(|u| self.unit(u))
+            .collect::<Result<Vec<_>, _>>()?;
+        let type_units: HashMap<String, String> = raw
+            .type_definitions
+            .map(|t| t.simple_types)
+            .unwrap_or_default()
+            .into_iter()
+            .filter_map(|t| Some((t.name?, t.real?.unit?)))
+            .collect();
+        let default_experiment = raw
+            .default_experiment
+            .map(|d| self.default_experiment(d))
+            .transpose()?;
+        let raw_variables = raw.model_variables.map(|v| v.variables).unwrap_or_default();
+        let mut variables = Vec::with_capacity(raw_variables.len());
+        let mut by_name = HashMap::with_capacity(raw_variables.len());
+        for (i, raw_variable) in raw_variables.into_iter().enumerate() {
+            let variable = self.variable(raw_variable, i, &type_units)?;
+            if by_name.insert(variable.name.clone(), i).is_some() {
+                return Err(self.error(format!(
+                    "two ScalarVariables are named \"{}\"",
+                    variable.name
+                )));
+            }
+            variables.push(variable);
+        }
+        let model_structure = match raw.model_structure {
+            Some(s) => self.model_structure(s, variables.len())?,
+            None => ModelStructure::default(),
+        };
+        Ok(ModelDescription {
+            fmi_version,
+            model_name,
+            guid,
+            description: raw.description,
+            generation_tool: raw.generation_tool,
+            variable_naming_convention,
+            co_simulation,
+            unit_definitions,
+            default_experiment,
+            variables,
+            model_structure,
+            source: self.source.to_owned(),
+            by_name,
+        })
+    }
+
+    fn co_simulation(&self, cs: RawCoSimulation) -> Result<CoSimulation, ImportError> {
+        let model_identifier =
+            self.required(cs.model_identifier, "CoSimulation attribute modelIdentifier")?;
+        if model_identifier.contains(['/', '\\']) || model_identifier.starts_with('.') {
+            return Err(self.error(format!(
+                "CoSimulation modelIdentifier \"{model_identifier}\" is not a valid file stem"
+            )));
+        }
+        let flag = |value: &Option<String>, name: &str| {
+            self.flag(value, &format!("CoSimulation attribute {name}"))
+        };
+        Ok(CoSimulation {
+            needs_execution_tool: flag(&cs.needs_execution_tool, "needsExecutionTool")?,
+            can_handle_variable_communication_step_size: flag(
+                &cs.can_handle_variable_communication_step_size,
+                "canHandleVariableCommunicationStepSize",
+            )?,
+            can_interpolate_inputs: flag(&cs.can_interpolate_inputs, "canInterpolateInputs")?,
+            max_output_derivative_order: self
+                .parse(
+                    &cs.max_output_derivative_order,
+                    "CoSimulation attribute maxOutputDerivativeOrder",
+                    "an unsigned integer",
+                )?
+                .unwrap_or(0),
+            can_run_asynchronuously: flag(&cs.can_run_asynchronuously, "canRunAsynchronuously")?,
+            can_be_instantiated_only_once_per_process: flag(
+                &cs.can_be_instantiated_only_once_per_process,
+                "canBeInstantiatedOnlyOncePerProcess",
+            )?,
+            can_not_use_memory_management_functions: flag(
+                &cs.can_not_use_memory_management_functions,
+                "canNotUseMemoryManagementFunctions",
+            )?,
+            can_get_and_set_fmu_state: flag(&cs.can_get_and_set_fmu_state, "canGetAndSetFMUstate")?,
+            can_serialize_fmu_state: flag(&cs.can_serialize_fmu_state, "canSerializeFMUstate")?,
+            provides_directional_derivative: flag(
+                &cs.provides_directional_derivative,
+                "providesDirectionalDerivative",
+            )?,
+            model_identifier,
+        })
+    }
+
+    fn unit(&self, unit: RawUnit) -> Result<Unit, ImportError> {
+        let name = self.required(unit.name, "Unit attribute name")?;
+        let base_unit = match unit.base_unit {
+            None => None,
+            Some(b) => {
+                let what = |attribute: &str| format!("BaseUnit attribute {attribute} of unit {name}");
+                let exponent = |value: &Option<String>, attribute: &str| {
+                    Ok::<i32, ImportError>(self.int(value, &what(attribute))?.unwrap_or(0))
+                };
+                Some(BaseUnit {
+                    kg: exponent(&b.kg, "kg")?,
+                    m: exponent(&b.m, "m")?,
+                    s: exponent(&b.s, "s")?,
+                    a: exponent(&b.a, "A")?,
+                    k: exponent(&b.k, "K")?,
+                    mol: exponent(&b.mol, "mol")?,
+                    cd: exponent(&b.cd, "cd")?,
+                    rad: exponent(&b.rad, "rad")?,
+                    factor: self.real(&b.factor, &what("factor"))?.unwrap_or(1.0),
+                    offset: self.real(&b.offset, &what("offset"))?.unwrap_or(0.0),
+                })
+            }
+        };
+        Ok(Unit { name, base_unit })
+    }
+
+    fn default_experiment(
+        &self,
+        d: RawDefaultExperiment,
+    ) -> Result<DefaultExperiment, ImportError> {
+        let what = |attribute: &str| format!("DefaultExperiment attribute {attribute}");
+        Ok(DefaultExperiment {
+            start_time: self.real(&d.start_time, &what("startTime"))?,
+            stop_time: self.real(&d.stop_time, &what("stopTime"))?,
+            tolerance: self.real(&d.tolerance, &what("tolerance"))?,
+            step_size: self.real(&d.step_size, &what("stepSize"))?,
+        })
+    }
+
+    fn variable(
+        &self,
+        raw: RawScalarVariable,
+        index: usize,
+        type_units: &HashMap<String, String>,
+    ) -> Result<Variable, ImportError> {
+        let name = self.required(raw.name, &format!("name of ScalarVariable #{}", index + 1))?;
+        let what = |attribute: &str| format!("attribute {attribute} of variable \"{name}\"");
+        let value_reference = self
+            .parse::<ValueReference>(
+                &raw.value_reference,
+                &what("valueReference"),
+                "an unsigned 32-bit integer",
+            )?
+            .ok_or_else(|| self.error(format!("{} is missing", what("valueReference"))))?;
+        let causality = match raw.causality.as_deref() {
+            None | Some("local") => Causality::Local,
+            Some("parameter") => Causality::Parameter,
+            Some("calculatedParameter") => Causality::CalculatedParameter,
+            Some("input") => Causality::Input,
+            Some("output") => Causality::Output,
+            Some("independent") => Causality::Independent,
+            Some(other) => {
+                return Err(self.error(format!("{} = \"{other}\" is unknown", what("causality"))));
+            }
+        };
+        let variability = match raw.variability.as_deref() {
+            None | Some("continuous") => Variability::Continuous,
+            Some("constant") => Variability::Constant,
+            Some("fixed") => Variability::Fixed,
+            Some("tunable") => Variability::Tunable,
+            Some("discrete") => Variability::Discrete,
+            Some(other) => {
+                return Err(self.error(format!("{} = \"{other}\" is unknown", what("variability"))));
+            }
+        };
+        let initial = match raw.initial.as_deref() {
+            None => None,
+            Some("exact") => Some(Initial::Exact),
+            Some("approx") => Some(Initial::Approx),
+            Some("calculated") => Some(Initial::Calculated),
+            Some(other) => {
+                return Err(self.error(format!("{} = \"{other}\" is unknown", what("initial"))));
+            }
+        };
+        let typed = [
+            raw.real.map(|t| ("Real", t)),
+            raw.integer.map(|t| ("Integer", t)),
+            raw.boolean.map(|t| ("Boolean", t)),
+            raw.string.map(|t| ("String", t)),
+            raw.enumeration.map(|t| ("Enumeration", t)),
+        ];
+        let mut present = typed.into_iter().flatten();
+        let (kind, t) = present.next().ok_or_else(|| {
+            self.error(format!(
+                "variable \"{name}\" has no Real, Integer, Boolean, String or Enumeration element"
+            ))
+        })?;
+        if let Some((other, _)) = present.next() {
+            return Err(self.error(format!(
+                "variable \"{name}\" has both a {kind} and a {other} element"
+            )));
+        }
+        let start = format!("{kind} start of variable \"{name}\"");
+        let variable_type = match kind {
+            "Real" => VariableType::Real {
+                start: self.real(&t.start, &start)?,
+                unit: t.unit.or_else(|| {
+                    t.declared_type
+                        .as_ref()
+                        .and_then(|d| type_units.get(d).cloned())
+                }),
+                derivative: self.parse(
+                    &t.derivative,
+                    &format!("Real derivative of variable \"{name}\""),
+                    "a variable index",
+                )?,
+                declared_type: t.declared_type,
+            },
+            "Integer" => VariableType::Integer {
+                start: self.int(&t.start, &start)?,
+                declared_type: t.declared_type,
+            },
+            "Boolean" => VariableType::Boolean {
+                start: self.boolean(&t.start, &start)?,
+                declared_type: t.declared_type,
+            },
+            "String" => VariableType::String {
+                start: t.start,
+                declared_type: t.declared_type,
+            },
+            _ => VariableType::Enumeration {
+                start: self.int(&t.start, &start)?,
+                declared_type: self.required(
+                    t.declared_type,
+                    &format!("Enumeration declaredType of variable \"{name}\""),
+                )?,
+            },
+        };
+        Ok(Variable {
+            name,
+            value_reference,
+            description: raw.description,
+            causality,
+            variability,
+            initial,
+            variable_type,
+        })
+    }
+
+    fn model_structure(
+        &self,
+        raw: RawModelStructure,
+        variable_count: usize,
+    ) -> Result<ModelStructure, ImportError> {
+        let list = |unknowns: Option<RawUnknowns>, section: &str| {
+            unknowns
+                .map(|u| u.unknowns)
+                .unwrap_or_default()
+                .into_iter()
+                .map(|u| self.unknown(u, section, variable_count))
+                .collect::<Result<Vec<_>, _>>()
+        };
+        Ok(ModelStructure {
+            outputs: list(raw.outputs, "Outputs")?,
+            derivatives: list(raw.derivatives, "Derivatives")?,
+            initial_unknowns: list(raw.initial_unknowns, "InitialUnknowns")?,
+        })
+    }
+
+    fn unknown(
+        &self,
+        raw: RawUnknown,
+        section: &str,
+        variable_count: usize,
+    ) -> Result<Unknown, ImportError> {
+        let to_index = |text: &str| -> Result<usize, ImportError> {
+            match text.parse::<usize>() {
+                Ok(i) if (1..=variable_count).contains(&i) => Ok(i - 1),
+                _ => Err(self.error(format!(
+                    "ModelStructure/{section}: index \"{text}\" is not between 1 and {variable_count}"
+                ))),
+            }
+        };
+        let index = raw
+            .index
+            .ok_or_else(|| self.error(format!("ModelStructure/{section}: Unknown without index")))?;
+        let variable = to_index(index.trim())?;
+        let dependencies = raw
+            .dependencies
+            .map(|d| d.split_whitespace().map(to_index).collect::<Result<Vec<_>, _>>())
+            .transpose()?;
+        Ok(Unknown {
+            variable,
+            dependencies,
+        })
+    }
+}
+
+#[cfg(test)]
+#[path = "model_description_tests.rs"]
+mod tests;
