@@ -1,12 +1,24 @@
 //! Cost of one RK4 step of the frame at the simulation rate, and of a full campaign's worth.
 //!
 //! `cargo bench -p fmu-structure` prints ns per step; the master needs 200 runs x ~65 s x 4096 Hz.
-
-use std::hint::black_box;
-use std::time::Instant;
+//! The machine is shared, so the figures are per thread CPU time (not wall time, which counts
+//! the time the thread waits for a core), best of three passes.
 
 use fmu_structure::{Structure, StructureParams};
 use srths_numerics::SIM_STEP;
+use std::hint::black_box;
+
+/// CPU time consumed by the calling thread (s).
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; CLOCK_THREAD_CPUTIME_ID is supported on Linux.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
 
 fn main() {
     let mut s = Structure::new(&StructureParams::NOMINAL).unwrap();
@@ -21,13 +33,13 @@ fn main() {
     }
     let mut best = f64::INFINITY;
     for _ in 0..3 {
-        let start = Instant::now();
+        let start = thread_cpu_seconds();
         for n in 0..steps {
             let a_g = black_box((n & 1023) as f64 * 1e-3 - 0.5);
             s.step(a_g, black_box(50.0), black_box(SIM_STEP));
         }
         black_box(s.displacements());
-        best = best.min(start.elapsed().as_secs_f64() / steps as f64);
+        best = best.min((thread_cpu_seconds() - start) / steps as f64);
     }
     let campaign_steps = 200.0 * 65.0 * 4096.0;
     println!("structure RK4 step: {:.1} ns/step", best * 1e9);
@@ -36,7 +48,7 @@ fn main() {
         best * campaign_steps
     );
     // Building a structure (assembly, condensation, eigen-decomposition) per campaign sample.
-    let start = Instant::now();
+    let start = thread_cpu_seconds();
     let builds = 100_000;
     for n in 0..builds {
         let p = StructureParams {
@@ -47,6 +59,6 @@ fn main() {
     }
     println!(
         "Structure::new: {:.2} us",
-        start.elapsed().as_secs_f64() / builds as f64 * 1e6
+        (thread_cpu_seconds() - start) / builds as f64 * 1e6
     );
 }

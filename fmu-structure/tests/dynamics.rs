@@ -152,6 +152,29 @@ fn rk4_matches_exact_solution_with_fourth_order_convergence() {
 }
 
 #[test]
+fn rk4_is_accurate_at_the_stiffest_campaign_corner() {
+    // The campaign's lognormals (CV 20 %, MODEL.md section 6) at their 3-sigma low quantile,
+    // mean x exp(-sigma_ln^2 / 2 - 3 sigma_ln) = 0.541 mean: short columns and beams, light
+    // floors, low damping give the highest frequencies RK4 sees at the simulation rate.
+    let low = 0.541;
+    let p = StructureParams {
+        l_b: 0.762 * low,
+        l_c: 0.635 * low,
+        m: 1000.0 * low,
+        zeta: 0.05 * low,
+        ..StructureParams::NOMINAL
+    };
+    let omega_max = Structure::new(&p).unwrap().matrices().omega[2];
+    println!(
+        "highest frequency {omega_max:.1} rad/s, omega h = {:.3}",
+        omega_max * SIM_STEP
+    );
+    let error = rk4_error(&p, SIM_STEP, RK4_TEST_DURATION, 1.5, 800.0);
+    println!("relative error after {RK4_TEST_DURATION} s: {error:.2e}");
+    assert!(error < 1e-3, "relative error {error}");
+}
+
+#[test]
 fn free_vibration_energy_never_increases() {
     let mut s = Structure::new(&StructureParams::NOMINAL).unwrap();
     s.set_state(initial_state());
