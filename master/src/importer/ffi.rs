@@ -160,7 +160,8 @@ pub type GetRealOutputDerivatives = unsafe extern "C" fn(
     *mut f64,
 ) -> Fmi2StatusRaw;
 pub type DoStep = unsafe extern "C" fn(Fmi2Component, f64, f64, Fmi2Boolean) -> Fmi2StatusRaw;
-pub type GetStatus = unsafe extern "C" fn(Fmi2Component, c_int, *mut Fmi2StatusRaw) -> Fmi2StatusRaw;
+pub type GetStatus =
+    unsafe extern "C" fn(Fmi2Component, c_int, *mut Fmi2StatusRaw) -> Fmi2StatusRaw;
 pub type GetRealStatus = unsafe extern "C" fn(Fmi2Component, c_int, *mut f64) -> Fmi2StatusRaw;
 pub type GetIntegerStatus = unsafe extern "C" fn(Fmi2Component, c_int, *mut c_int) -> Fmi2StatusRaw;
 pub type GetBooleanStatus =

@@ -19,7 +19,10 @@ const PLATFORM: Option<(&str, &str)> = Some(("linux64", "so"));
 const PLATFORM: Option<(&str, &str)> = Some(("linux32", "so"));
 #[cfg(all(target_os = "macos", target_pointer_width = "64"))]
 const PLATFORM: Option<(&str, &str)> = Some(("darwin64", "dylib"));
-#[cfg(not(any(target_os = "linux", all(target_os = "macos", target_pointer_width = "64"))))]
+#[cfg(not(any(
+    target_os = "linux",
+    all(target_os = "macos", target_pointer_width = "64")
+)))]
 const PLATFORM: Option<(&str, &str)> = None;
 
 /// What an `Fmu` and all its instances share. Field order is drop order: the library is closed
@@ -53,12 +56,11 @@ impl Fmu {
         let label = path.display().to_string();
         let folder = archive::unpack(path, &label)?;
         let description_path = folder.path().join("modelDescription.xml");
-        let xml =
-            std::fs::read_to_string(&description_path).map_err(|source| ImportError::Io {
-                fmu: label.clone(),
-                context: "cannot read modelDescription.xml from the archive".to_owned(),
-                source,
-            })?;
+        let xml = std::fs::read_to_string(&description_path).map_err(|source| ImportError::Io {
+            fmu: label.clone(),
+            context: "cannot read modelDescription.xml from the archive".to_owned(),
+            source,
+        })?;
         let model_description = ModelDescription::parse(&xml, &label)?;
         let (platform, suffix) = PLATFORM.ok_or_else(|| ImportError::Unsupported {
             fmu: label.clone(),
@@ -136,7 +138,11 @@ impl Fmu {
 
     /// Creates a Co-Simulation instance (fmi2Instantiate, visible = false). `logging_on` asks the
     /// FMU to log (its messages go to the `log` target `srths::fmu`).
-    pub fn instantiate(&self, instance_name: &str, logging_on: bool) -> Result<Instance, ImportError> {
+    pub fn instantiate(
+        &self,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Result<Instance, ImportError> {
         let only_once = self
             .shared
             .model_description
@@ -156,6 +162,18 @@ impl Fmu {
         Instance::new(Arc::clone(&self.shared), instance_name, logging_on).inspect_err(|_| {
             self.shared.live_instances.fetch_sub(1, Ordering::AcqRel);
         })
+    }
+}
+
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fmu")
+            .field("path", &self.path)
+            .field(
+                "model_identifier",
+                &self.model_description().model_identifier(),
+            )
+            .finish()
     }
 }
 

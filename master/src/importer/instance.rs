@@ -30,6 +30,7 @@ static NEXT_INSTANCE_ID: AtomicU64 = AtomicU64::new(1);
 
 /// A saved FMU state (fmi2GetFMUstate), valid only for the instance that made it. Free it with
 /// [`Instance::free_fmu_state`]; states still held when the instance is dropped are freed then.
+#[derive(Debug)]
 pub struct FmuState {
     pointer: ffi::Fmi2FmuState,
     owner: u64,
@@ -264,7 +265,9 @@ impl Instance {
 
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> Result<(), ImportError> {
-        self.component_call("fmi2EnterInitializationMode", |f| f.enter_initialization_mode)
+        self.component_call("fmi2EnterInitializationMode", |f| {
+            f.enter_initialization_mode
+        })
     }
 
     /// fmi2ExitInitializationMode.
@@ -460,7 +463,10 @@ impl Instance {
     }
 
     /// fmi2GetString, copied (the FMU's buffers are only valid until its next call).
-    pub fn get_string(&mut self, references: &[ValueReference]) -> Result<Vec<String>, ImportError> {
+    pub fn get_string(
+        &mut self,
+        references: &[ValueReference],
+    ) -> Result<Vec<String>, ImportError> {
         const FUNCTION: &str = "fmi2GetString";
         let mut pointers: Vec<ffi::Fmi2String> = vec![std::ptr::null(); references.len()];
         let mark = self.begin(FUNCTION)?;
@@ -761,6 +767,16 @@ impl Instance {
         };
         self.finish(FUNCTION, raw, mark)?;
         Ok(self.adopt(pointer))
+    }
+}
+
+impl std::fmt::Debug for Instance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Instance")
+            .field("name", &self.name)
+            .field("fmu", &self.shared.label)
+            .field("fatal", &self.fatal)
+            .finish()
     }
 }
 

@@ -76,13 +76,12 @@ unsafe impl Sync for Library {}
 impl Library {
     /// dlopens `path` and resolves the FMI functions; `label` names the FMU in errors.
     pub fn load(path: &Path, label: &str) -> Result<Library, ImportError> {
-        let c_path = CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| {
-            ImportError::Load {
+        let c_path =
+            CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| ImportError::Load {
                 fmu: label.to_owned(),
                 path: path.to_owned(),
                 message: "the path contains a NUL byte".to_owned(),
-            }
-        })?;
+            })?;
         // SAFETY: c_path is a valid C string; the flags are standard.
         let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
         if handle.is_null() {
@@ -136,7 +135,11 @@ impl Library {
     }
 
     /// A symbol that the FMU does not export, as an error naming it.
-    pub fn require<T: Copy>(&self, function: Option<T>, symbol: &'static str) -> Result<T, ImportError> {
+    pub fn require<T: Copy>(
+        &self,
+        function: Option<T>,
+        symbol: &'static str,
+    ) -> Result<T, ImportError> {
         function.ok_or_else(|| missing_symbol(&self.label, symbol, &self.path))
     }
 }
@@ -226,7 +229,6 @@ impl Resolver<'_> {
             get_string_status: optional!("fmi2GetStringStatus", ffi::GetStringStatus),
         })
     }
-
 }
 
 fn missing_symbol(label: &str, symbol: &'static str, path: &Path) -> ImportError {
@@ -246,7 +248,9 @@ pub unsafe fn c_text(text: *const std::ffi::c_char) -> String {
         String::new()
     } else {
         // SAFETY: guaranteed by the caller.
-        unsafe { CStr::from_ptr(text) }.to_string_lossy().into_owned()
+        unsafe { CStr::from_ptr(text) }
+            .to_string_lossy()
+            .into_owned()
     }
 }
 

@@ -63,10 +63,8 @@ impl InstanceEnv {
             .filter(|(sequence, _)| *sequence >= mark)
             .map(|(_, text)| text.clone())
             .collect();
-        if messages.is_empty() {
-            if let Some((_, text)) = recent.back() {
-                messages.push(format!("(earlier) {text}"));
-            }
+        if let (true, Some((_, text))) = (messages.is_empty(), recent.back()) {
+            messages.push(format!("(earlier) {text}"));
         }
         LoggedMessages(messages)
     }
@@ -100,7 +98,9 @@ unsafe fn text_or_empty(text: *const c_char) -> String {
         String::new()
     } else {
         // SAFETY: guaranteed by the caller.
-        unsafe { CStr::from_ptr(text) }.to_string_lossy().into_owned()
+        unsafe { CStr::from_ptr(text) }
+            .to_string_lossy()
+            .into_owned()
     }
 }
 

@@ -609,8 +609,10 @@ impl Checker<'_> {
     }
 
     fn co_simulation(&self, cs: RawCoSimulation) -> Result<CoSimulation, ImportError> {
-        let model_identifier =
-            self.required(cs.model_identifier, "CoSimulation attribute modelIdentifier")?;
+        let model_identifier = self.required(
+            cs.model_identifier,
+            "CoSimulation attribute modelIdentifier",
+        )?;
         if model_identifier.contains(['/', '\\']) || model_identifier.starts_with('.') {
             return Err(self.error(format!(
                 "CoSimulation modelIdentifier \"{model_identifier}\" is not a valid file stem"
@@ -657,7 +659,8 @@ impl Checker<'_> {
         let base_unit = match unit.base_unit {
             None => None,
             Some(b) => {
-                let what = |attribute: &str| format!("BaseUnit attribute {attribute} of unit {name}");
+                let what =
+                    |attribute: &str| format!("BaseUnit attribute {attribute} of unit {name}");
                 let exponent = |value: &Option<String>, attribute: &str| {
                     Ok::<i32, ImportError>(self.int(value, &what(attribute))?.unwrap_or(0))
                 };
@@ -835,13 +838,17 @@ impl Checker<'_> {
                 ))),
             }
         };
-        let index = raw
-            .index
-            .ok_or_else(|| self.error(format!("ModelStructure/{section}: Unknown without index")))?;
+        let index = raw.index.ok_or_else(|| {
+            self.error(format!("ModelStructure/{section}: Unknown without index"))
+        })?;
         let variable = to_index(index.trim())?;
         let dependencies = raw
             .dependencies
-            .map(|d| d.split_whitespace().map(to_index).collect::<Result<Vec<_>, _>>())
+            .map(|d| {
+                d.split_whitespace()
+                    .map(to_index)
+                    .collect::<Result<Vec<_>, _>>()
+            })
             .transpose()?;
         Ok(Unknown {
             variable,

@@ -111,13 +111,23 @@ fn header_attributes_and_co_simulation_flags() {
 #[test]
 fn unit_definitions_and_default_experiment() {
     let md = parse(FULL).unwrap();
-    let names: Vec<&str> = md.unit_definitions.iter().map(|u| u.name.as_str()).collect();
+    let names: Vec<&str> = md
+        .unit_definitions
+        .iter()
+        .map(|u| u.name.as_str())
+        .collect();
     assert_eq!(names, ["m", "mm", "N", "degC", "1"]);
     let mm = md.unit_definitions[1].base_unit.as_ref().unwrap();
     assert_eq!((mm.m, mm.kg, mm.factor, mm.offset), (1, 0, 0.001, 0.0));
     let newton = md.unit_definitions[2].base_unit.as_ref().unwrap();
-    assert_eq!((newton.kg, newton.m, newton.s, newton.factor), (1, 1, -2, 1.0));
-    assert_eq!(md.unit_definitions[3].base_unit.as_ref().unwrap().offset, 273.15);
+    assert_eq!(
+        (newton.kg, newton.m, newton.s, newton.factor),
+        (1, 1, -2, 1.0)
+    );
+    assert_eq!(
+        md.unit_definitions[3].base_unit.as_ref().unwrap().offset,
+        273.15
+    );
     assert_eq!(md.unit_definitions[4].base_unit, None);
     let de = md.default_experiment.unwrap();
     assert_eq!(de.start_time, Some(0.0));
@@ -147,7 +157,11 @@ fn scalar_variables_of_every_type() {
 
     let f = md.variable("f").unwrap();
     assert_eq!(f.real_start(), Some(-1500.0));
-    assert_eq!(f.unit(), Some("N"), "unit inherited from declaredType Force");
+    assert_eq!(
+        f.unit(),
+        Some("N"),
+        "unit inherited from declaredType Force"
+    );
 
     let m = md.variable("m").unwrap();
     assert_eq!(m.causality, Causality::Parameter);
@@ -157,7 +171,13 @@ fn scalar_variables_of_every_type() {
 
     let der = md.variable("der(x[1])").unwrap();
     assert_eq!(der.causality, Causality::Local, "default causality");
-    assert!(matches!(der.variable_type, VariableType::Real { derivative: Some(1), .. }));
+    assert!(matches!(
+        der.variable_type,
+        VariableType::Real {
+            derivative: Some(1),
+            ..
+        }
+    ));
 
     assert_eq!(
         md.variable("seed").unwrap().variable_type,
@@ -192,7 +212,10 @@ fn scalar_variables_of_every_type() {
             declared_type: "Mode".to_owned()
         }
     );
-    assert_eq!(md.variable("time").unwrap().causality, Causality::Independent);
+    assert_eq!(
+        md.variable("time").unwrap().causality,
+        Causality::Independent
+    );
 }
 
 #[test]
@@ -213,7 +236,10 @@ fn typed_references_resolve_by_name_and_check_the_type() {
     );
     let missing = md.boolean_ref("x[4]").unwrap_err().to_string();
     assert_eq!(missing, "FMU fixture.fmu: no variable named \"x[4]\"");
-    assert!(md.integer_ref("mode").is_err(), "Enumeration is not Integer");
+    assert!(
+        md.integer_ref("mode").is_err(),
+        "Enumeration is not Integer"
+    );
 }
 
 #[test]
@@ -295,7 +321,10 @@ fn a_model_exchange_only_fmu_is_rejected() {
 #[test]
 fn malformed_documents_give_errors_naming_what_is_wrong() {
     let cases = [
-        (full_with(r#"guid="{abc-123}""#, ""), "attribute guid is missing"),
+        (
+            full_with(r#"guid="{abc-123}""#, ""),
+            "attribute guid is missing",
+        ),
         (
             full_with(r#"modelIdentifier="demo""#, r#"modelIdentifier="../evil""#),
             "modelIdentifier \"../evil\" is not a valid file stem",
@@ -325,7 +354,10 @@ fn malformed_documents_give_errors_naming_what_is_wrong() {
             "variable \"a_g\" has no Real, Integer, Boolean, String or Enumeration element",
         ),
         (
-            full_with(r#"<Integer start="-42"/>"#, r#"<Integer start="-42"/><Real/>"#),
+            full_with(
+                r#"<Integer start="-42"/>"#,
+                r#"<Integer start="-42"/><Real/>"#,
+            ),
             "variable \"seed\" has both a Real and a Integer element",
         ),
         (
@@ -333,14 +365,23 @@ fn malformed_documents_give_errors_naming_what_is_wrong() {
             "two ScalarVariables are named \"a_g\"",
         ),
         (
-            full_with(r#"<Derivatives><Unknown index="5"/>"#, r#"<Derivatives><Unknown index="11"/>"#),
+            full_with(
+                r#"<Derivatives><Unknown index="5"/>"#,
+                r#"<Derivatives><Unknown index="11"/>"#,
+            ),
             "ModelStructure/Derivatives: index \"11\" is not between 1 and 10",
         ),
         (
-            full_with(r#"variableNamingConvention="structured""#, r#"variableNamingConvention="tree""#),
+            full_with(
+                r#"variableNamingConvention="structured""#,
+                r#"variableNamingConvention="tree""#,
+            ),
             "variableNamingConvention = \"tree\" is neither",
         ),
-        ("<notXml".to_owned(), "not a valid fmiModelDescription document"),
+        (
+            "<notXml".to_owned(),
+            "not a valid fmiModelDescription document",
+        ),
     ];
     for (xml, expected) in cases {
         let text = error_text(&xml);
@@ -348,6 +389,9 @@ fn malformed_documents_give_errors_naming_what_is_wrong() {
             text.starts_with("FMU fixture.fmu: modelDescription.xml: "),
             "{text}"
         );
-        assert!(text.contains(expected), "expected \"{expected}\" in \"{text}\"");
+        assert!(
+            text.contains(expected),
+            "expected \"{expected}\" in \"{text}\""
+        );
     }
 }
