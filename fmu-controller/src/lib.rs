@@ -1,1 +1,22 @@
-//! The tracking controller (MODEL.md section 3).
+//! The tracking controller of the hybrid model (MODEL.md section 3): polynomial extrapolation of
+//! the reference, a steady-state Kalman filter with an output-disturbance state, and a
+//! model-predictive controller solved as a condensed QP (closed-form fast path, clarabel when a
+//! constraint is active). Plain Rust, serde-serialisable, no FMI code.
+//!
+//! - [`params`]: [`ControllerParams`] (SI units) with the nominal design;
+//! - [`controller`]: [`Controller`], stepped once per communication step (timing rules there);
+//! - [`metrics`]: the benchmark's tracking metrics J1, J2, J3;
+//! - building blocks: [`discrete_model`], [`extrapolation`], [`kalman`], [`mpc`], [`qp`].
+
+pub mod controller;
+pub mod discrete_model;
+pub mod extrapolation;
+pub mod kalman;
+pub mod metrics;
+pub mod mpc;
+pub mod params;
+pub mod qp;
+
+pub use controller::{Controller, ControllerState};
+pub use metrics::TrackingMetrics;
+pub use params::ControllerParams;

@@ -1,0 +1,475 @@
+//! The tracking controller: reference extrapolation, Kalman estimation and MPC, stepped by the
+//! co-simulation master.
+//!
+//! # Timing
+//!
+//! Control instants are t_k = k T (T the control interval, t_0 = 0 the start of the run). The
+//! master calls [`Controller::step`] once per communication step [t, t + h) with the inputs it set
+//! at t (reference x_ref(t), measured displacement x_meas(t)). Every control instant the step
+//! covers, t <= t_k < t + h (up to a rounding margin of 1e-9 T), gets one full control update
+//! computed from the inputs of the step start (the latest the controller has; inputs are held over
+//! a communication step). With the hybrid loop's h = T/4 this is exactly one update every fourth
+//! step, at the step that starts on t_k; a step longer than T processes each instant it covers in
+//! turn, with the same held inputs. The command is held between control instants and read with
+//! [`Controller::command`] after the step; in the Jacobi loop the actuator applies it during the
+//! next step, i.e. [`ControllerParams::command_delay`] = h after the control instant, which the
+//! prediction model includes. Other step sizes work but differ from the design assumption.
+//!
+//! # One control update at t_k (internally in mm)
+//!
+//! 1. the reference sample enters the history, r_hat = Eq. 10 (one Td ahead);
+//! 2. Kalman measurement update with x_meas(t_k): estimate [x_m, x_m', d];
+//! 3. the QP in the P future commands: fast path (unconstrained optimum, used when it satisfies all
+//!    constraints), else clarabel; `Solved` and `AlmostSolved` are accepted (the latter counted and
+//!    reported);
+//! 4. when clarabel fails (any other status, or a setup error), the safe command is the previous
+//!    plan shifted by one interval (its second element; the last element is repeated), which the
+//!    previous solve found feasible for the prediction it made; the failure is counted
+//!    ([`Controller::solver_failures`]) and a message queued ([`Controller::take_warnings`]);
+//! 5. the command is the plan's first element; Kalman time update.
+//!
+//! # State save and restore
+//!
+//! `Controller` serialises as its parameters plus its dynamic state (`ControllerState`); the design
+//! (discretised model, Kalman gain, QP matrices) is rebuilt from the parameters on deserialisation
+//! with the same code, so it is bit-identical, and the clarabel solver is rebuilt on first use
+//! (its results depend on the problem data only, see [`crate::qp`]). A restored controller gives
+//! bit-identical commands with a binary format such as postcard (formats that print floats must
+//! round-trip them exactly, e.g. serde_json with its `float_roundtrip` feature).
+
+use crate::discrete_model::DiscreteActuator;
+use crate::extrapolation::ReferenceHistory;
+use crate::kalman::KalmanDesign;
+use crate::mpc::MpcDesign;
+use crate::params::ControllerParams;
+use crate::qp::{ClarabelSolution, LazyClarabel};
+use clarabel::solver::SolverStatus;
+use nalgebra::{DVector, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+/// Millimetres per metre: the controller works in mm internally.
+const MM: f64 = 1000.0;
+/// Warnings kept until the FMU layer takes them; further ones are counted only.
+const MAX_PENDING_WARNINGS: usize = 64;
+/// Relative rounding margin of the control-instant test (fraction of the control interval).
+const INSTANT_MARGIN: f64 = 1e-9;
+
+/// The time-invariant design, rebuilt from the parameters (never serialised).
+#[derive(Clone, Debug)]
+struct Design {
+    kalman: KalmanDesign,
+    mpc: MpcDesign,
+    spacing: usize,
+}
+
+impl Design {
+    fn new(p: &ControllerParams) -> Result<Self, String> {
+        p.validate()?;
+        let model = DiscreteActuator::new(&p.actuator, p.control_interval, p.command_delay);
+        let mm2 = MM * MM;
+        let kalman = KalmanDesign::new(
+            &model,
+            p.process_noise * mm2,
+            p.disturbance_noise * mm2,
+            p.measurement_noise * mm2,
+        )?;
+        let mpc = MpcDesign::new(
+            &model,
+            p.horizon,
+            p.output_weight,
+            p.move_weight,
+            p.stroke_limit * MM,
+            p.velocity_limit * MM,
+        )?;
+        Ok(Design {
+            kalman,
+            mpc,
+            spacing: p.extrapolation_intervals(),
+        })
+    }
+}
+
+/// The dynamic state of the controller (what a saved FMU state holds), in mm internally.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerState {
+    /// Time at the end of the last step (s).
+    time: f64,
+    /// Index of the next control instant to process.
+    next_instant: u64,
+    /// Reference samples at the control instants (mm).
+    history: ReferenceHistory,
+    /// Prior estimate s(k|k-1) = [x_m, x_m', d] for the next control instant (mm, mm/s, mm).
+    prior: Vector3<f64>,
+    /// Posterior estimate s(k|k) of the last control instant.
+    posterior: Vector3<f64>,
+    /// The command currently output (mm).
+    command: f64,
+    /// The last plan, P commands (mm).
+    plan: Vec<f64>,
+    /// Predicted measured displacement under the last plan, k+1..k+P (mm).
+    predicted_displacement: Vec<f64>,
+    /// Predicted velocity under the last plan, k+1..k+P (mm/s).
+    predicted_velocity: Vec<f64>,
+    /// The last extrapolated reference (mm).
+    r_hat: f64,
+    /// Whether the last control update needed clarabel.
+    constraint_active: bool,
+    fast_path_solves: u64,
+    clarabel_solves: u64,
+    almost_solved: u64,
+    solver_failures: u64,
+    warnings: Vec<String>,
+    dropped_warnings: u64,
+}
+
+impl ControllerState {
+    fn initial(horizon: usize, spacing: usize) -> Self {
+        ControllerState {
+            time: 0.0,
+            next_instant: 0,
+            history: ReferenceHistory::new(spacing),
+            prior: Vector3::zeros(),
+            posterior: Vector3::zeros(),
+            command: 0.0,
+            plan: vec![0.0; horizon],
+            predicted_displacement: vec![0.0; horizon],
+            predicted_velocity: vec![0.0; horizon],
+            r_hat: 0.0,
+            constraint_active: false,
+            fast_path_solves: 0,
+            clarabel_solves: 0,
+            almost_solved: 0,
+            solver_failures: 0,
+            warnings: Vec::new(),
+            dropped_warnings: 0,
+        }
+    }
+
+    fn check(&self, horizon: usize, spacing: usize) -> Result<(), String> {
+        self.history.check(spacing)?;
+        if self.plan.len() != horizon
+            || self.predicted_displacement.len() != horizon
+            || self.predicted_velocity.len() != horizon
+        {
+            return Err(format!(
+                "controller state holds a plan of {} commands, expected the horizon {horizon}",
+                self.plan.len()
+            ));
+        }
+        let finite = [self.time, self.command, self.r_hat]
+            .iter()
+            .chain(self.prior.iter())
+            .chain(self.posterior.iter())
+            .chain(self.plan.iter())
+            .all(|v| v.is_finite());
+        if !finite || self.time < 0.0 {
+            return Err("controller state holds non-finite values".into());
+        }
+        Ok(())
+    }
+}
+
+/// The MPC tracking controller of the hybrid loop (see the module documentation for timing,
+/// algorithm and state restore).
+#[derive(Clone, Debug)]
+pub struct Controller {
+    params: ControllerParams,
+    design: Design,
+    state: ControllerState,
+    solver: LazyClarabel,
+}
+
+/// The serialised form: parameters and dynamic state.
+#[derive(Serialize)]
+struct SnapshotRef<'a> {
+    params: &'a ControllerParams,
+    state: &'a ControllerState,
+}
+
+#[derive(Deserialize)]
+struct Snapshot {
+    params: ControllerParams,
+    state: ControllerState,
+}
+
+impl Serialize for Controller {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        SnapshotRef {
+            params: &self.params,
+            state: &self.state,
+        }
+        .serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for Controller {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let snapshot = Snapshot::deserialize(deserializer)?;
+        let mut controller = Controller::new(&snapshot.params).map_err(serde::de::Error::custom)?;
+        snapshot
+            .state
+            .check(controller.design.mpc.horizon(), controller.design.spacing)
+            .map_err(serde::de::Error::custom)?;
+        controller.state = snapshot.state;
+        Ok(controller)
+    }
+}
+
+impl Controller {
+    /// A controller at rest (time 0, zero command, zero estimate) for validated parameters.
+    pub fn new(params: &ControllerParams) -> Result<Self, String> {
+        let design = Design::new(params)?;
+        let state = ControllerState::initial(design.mpc.horizon(), design.spacing);
+        Ok(Controller {
+            params: *params,
+            design,
+            state,
+            solver: LazyClarabel::default(),
+        })
+    }
+
+    /// The parameters the controller was built with.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// The Kalman filter design (gain, steady-state covariance), for diagnostics.
+    pub fn kalman(&self) -> &KalmanDesign {
+        &self.design.kalman
+    }
+
+    /// The tracking QP design, for diagnostics and tests.
+    pub fn mpc(&self) -> &MpcDesign {
+        &self.design.mpc
+    }
+
+    /// One communication step [t, t + h) with the inputs set at t: the reference `x_ref` (m, the
+    /// structure's first-floor displacement) and the measured actuator displacement `x_meas` (m).
+    /// Runs a control update at every control instant the step covers (module docs).
+    pub fn step(&mut self, x_ref: f64, x_meas: f64, h: f64) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "communication step h must be positive and finite, got {h}"
+            ));
+        }
+        if !x_ref.is_finite() {
+            return Err(format!("x_ref must be finite, got {x_ref}"));
+        }
+        if !x_meas.is_finite() {
+            return Err(format!("x_meas must be finite, got {x_meas}"));
+        }
+        let interval = self.params.control_interval;
+        let end = self.state.time + h;
+        while (self.state.next_instant as f64) * interval < end - INSTANT_MARGIN * interval {
+            self.control_update(x_ref * MM, x_meas * MM);
+            self.state.next_instant += 1;
+        }
+        self.state.time = end;
+        Ok(())
+    }
+
+    fn warn(&mut self, message: String) {
+        if self.state.warnings.len() < MAX_PENDING_WARNINGS {
+            self.state.warnings.push(message);
+        } else {
+            self.state.dropped_warnings += 1;
+        }
+    }
+
+    fn control_update(&mut self, r: f64, y: f64) {
+        let st = &mut self.state;
+        st.history.push(r);
+        st.r_hat = st.history.extrapolate();
+        st.posterior = self.design.kalman.correct(&st.prior, y);
+        let u_prev = st.command;
+        let zeta = Vector4::new(st.posterior[0], st.posterior[1], st.posterior[2], u_prev);
+        let mpc = &self.design.mpc;
+        let q = mpc.linear_term(&zeta, st.r_hat);
+        let b = mpc.bounds(&zeta);
+        let free = mpc.qp().unconstrained_minimiser(&q);
+        let plan = if mpc.qp().satisfies_constraints(&free, &b) {
+            st.fast_path_solves += 1;
+            st.constraint_active = false;
+            free
+        } else {
+            st.clarabel_solves += 1;
+            st.constraint_active = true;
+            let t = self.state.next_instant as f64 * self.params.control_interval;
+            match mpc.qp().solve_clarabel(&mut self.solver, &q, &b) {
+                Ok(s) if s.is_usable() => {
+                    if s.status == SolverStatus::AlmostSolved {
+                        self.state.almost_solved += 1;
+                        self.warn(format!(
+                            "t = {t:.6} s: clarabel reached reduced accuracy only (AlmostSolved)"
+                        ));
+                    }
+                    s.x
+                }
+                outcome => {
+                    let reason = match outcome {
+                        Ok(ClarabelSolution { status, .. }) => format!("status {status:?}"),
+                        Err(e) => e,
+                    };
+                    self.state.solver_failures += 1;
+                    self.warn(format!(
+                        "t = {t:.6} s: MPC solve failed ({reason}); applying the previous plan \
+                         shifted by one control interval"
+                    ));
+                    let old = &self.state.plan;
+                    DVector::from_fn(old.len(), |i, _| old[(i + 1).min(old.len() - 1)])
+                }
+            }
+        };
+        let st = &mut self.state;
+        let (y_pred, v_pred) = self.design.mpc.predict(&zeta, &plan);
+        st.command = plan[0];
+        st.prior = self
+            .design
+            .kalman
+            .predict(&st.posterior, st.command, u_prev);
+        st.plan = plan.as_slice().to_vec();
+        st.predicted_displacement = y_pred.as_slice().to_vec();
+        st.predicted_velocity = v_pred.as_slice().to_vec();
+    }
+
+    /// The command output after the last step (m).
+    pub fn command(&self) -> f64 {
+        self.state.command / MM
+    }
+
+    /// Time at the end of the last step (s).
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// Control updates done so far.
+    pub fn control_updates(&self) -> u64 {
+        self.state.next_instant
+    }
+
+    /// The last extrapolated reference r_hat (m).
+    pub fn extrapolated_reference(&self) -> f64 {
+        self.state.r_hat / MM
+    }
+
+    /// The estimate of the measured displacement x_m + d at the last control instant (m).
+    pub fn estimated_displacement(&self) -> f64 {
+        (self.state.posterior[0] + self.state.posterior[2]) / MM
+    }
+
+    /// The estimated actuator velocity at the last control instant (m/s).
+    pub fn estimated_velocity(&self) -> f64 {
+        self.state.posterior[1] / MM
+    }
+
+    /// The estimated output disturbance d at the last control instant (m).
+    pub fn estimated_disturbance(&self) -> f64 {
+        self.state.posterior[2] / MM
+    }
+
+    /// The last plan of P commands (m).
+    pub fn plan(&self) -> Vec<f64> {
+        self.state.plan.iter().map(|u| u / MM).collect()
+    }
+
+    /// Predicted measured displacement under the last plan at k+1..k+P (m).
+    pub fn predicted_displacements(&self) -> Vec<f64> {
+        self.state
+            .predicted_displacement
+            .iter()
+            .map(|y| y / MM)
+            .collect()
+    }
+
+    /// Predicted actuator velocity under the last plan at k+1..k+P (m/s).
+    pub fn predicted_velocities(&self) -> Vec<f64> {
+        self.state
+            .predicted_velocity
+            .iter()
+            .map(|v| v / MM)
+            .collect()
+    }
+
+    /// Control updates whose clarabel solve failed (a safe command was applied instead).
+    pub fn solver_failures(&self) -> u64 {
+        self.state.solver_failures
+    }
+
+    /// Clarabel solves accepted at reduced accuracy (`AlmostSolved`).
+    pub fn almost_solved(&self) -> u64 {
+        self.state.almost_solved
+    }
+
+    /// True when the last control update had an active constraint (the unconstrained optimum
+    /// violated one, so clarabel ran).
+    pub fn constraint_active(&self) -> bool {
+        self.state.constraint_active
+    }
+
+    /// Control updates solved by the fast path (unconstrained optimum feasible).
+    pub fn fast_path_solves(&self) -> u64 {
+        self.state.fast_path_solves
+    }
+
+    /// Control updates that needed clarabel.
+    pub fn clarabel_solves(&self) -> u64 {
+        self.state.clarabel_solves
+    }
+
+    /// Takes the queued warnings (solver failures, reduced accuracy) for the FMU layer to log.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        let mut out = std::mem::take(&mut self.state.warnings);
+        if self.state.dropped_warnings > 0 {
+            out.push(format!(
+                "{} further controller warnings were dropped",
+                self.state.dropped_warnings
+            ));
+            self.state.dropped_warnings = 0;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn control_instants_every_fourth_step() {
+        let mut c = Controller::new(&ControllerParams::NOMINAL).unwrap();
+        let h = 1.0 / 4096.0;
+        let mut updates_at = Vec::new();
+        for n in 0..16 {
+            let before = c.control_updates();
+            c.step(0.001, 0.0, h).unwrap();
+            if c.control_updates() > before {
+                updates_at.push(n);
+            }
+        }
+        assert_eq!(updates_at, vec![0, 4, 8, 12]);
+        // A step of two control intervals covers two instants.
+        c.step(0.001, 0.0, 2.0 / 1024.0).unwrap();
+        assert_eq!(c.control_updates(), 6);
+    }
+
+    #[test]
+    fn bad_inputs_are_errors() {
+        let mut c = Controller::new(&ControllerParams::NOMINAL).unwrap();
+        assert!(c.step(0.0, 0.0, 0.0).unwrap_err().contains('h'));
+        assert!(c.step(f64::NAN, 0.0, 1e-3).unwrap_err().contains("x_ref"));
+        assert!(
+            c.step(0.0, f64::INFINITY, 1e-3)
+                .unwrap_err()
+                .contains("x_meas")
+        );
+        let bad = ControllerParams {
+            extrapolation_delay: 1e-3,
+            ..ControllerParams::NOMINAL
+        };
+        assert!(
+            Controller::new(&bad)
+                .unwrap_err()
+                .contains("extrapolation_delay")
+        );
+    }
+}

@@ -1,0 +1,200 @@
+//! The model-predictive tracking law as a condensed QP in the P future commands (mm units).
+//!
+//! With the estimate zeta = [x_m, x_m', d, u_prev] at control instant k (mm, mm/s, mm, mm) and the
+//! future commands U = [u_k, ..., u_{k+P-1}], the sampled model predicts linearly
+//!
+//! Y = S_yz zeta + S_yu U  (predicted measured displacement x_m + d at k+1..k+P),
+//! V = S_vz zeta + S_vu U  (predicted velocity at k+1..k+P).
+//!
+//! Cost: sum_{i=1..P} (w (r_hat - Y_i))^2 + lambda sum_{i=0..P-1} (u_{k+i} - u_{k+i-1})^2, the
+//! extrapolated reference r_hat held over the horizon, i.e. 1/2 U^T H U + q^T U + const with
+//! H = 2 (w^2 S_yu^T S_yu + lambda D^T D) (D the first-difference matrix), fixed, and
+//! q = 2 w^2 S_yu^T (S_yz zeta - r_hat 1) - 2 lambda u_prev e_1, linear in (zeta, r_hat).
+//!
+//! Constraints, for i = 1..P: |Y_i| <= stroke limit, |V_i| <= velocity limit, as A U <= b(zeta)
+//! with A = [S_yu; -S_yu; S_vu; -S_vu] fixed.
+
+use crate::discrete_model::DiscreteActuator;
+use crate::qp::DenseQp;
+use nalgebra::{DMatrix, DVector, Vector2, Vector4};
+
+/// Length of the estimate vector zeta = [x_m, x_m', d, u_prev].
+pub const ESTIMATE_LEN: usize = 4;
+
+/// The fixed matrices of the tracking QP.
+#[derive(Clone, Debug)]
+pub struct MpcDesign {
+    horizon: usize,
+    s_yz: DMatrix<f64>,
+    s_yu: DMatrix<f64>,
+    s_vz: DMatrix<f64>,
+    s_vu: DMatrix<f64>,
+    /// q = q_z zeta + q_r r_hat.
+    q_z: DMatrix<f64>,
+    q_r: DVector<f64>,
+    output_weight: f64,
+    move_weight: f64,
+    stroke_limit: f64,
+    velocity_limit: f64,
+    qp: DenseQp,
+}
+
+/// Predicted displacement (Y) and velocity (V) over the horizon, by direct simulation of the model.
+fn simulate(model: &DiscreteActuator, zeta: &Vector4<f64>, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut z = Vector2::new(zeta[0], zeta[1]);
+    let mut u_before = zeta[3];
+    let mut y = Vec::with_capacity(u.len());
+    let mut v = Vec::with_capacity(u.len());
+    for &ui in u {
+        z = model.advance(&z, ui, u_before);
+        u_before = ui;
+        y.push(z[0] + zeta[2]);
+        v.push(z[1]);
+    }
+    (y, v)
+}
+
+impl MpcDesign {
+    /// Builds the QP for `model` (sampled at the control interval), horizon P, output weight w
+    /// (1/mm), move weight lambda (1/mm^2) and the limits in mm and mm/s.
+    pub fn new(
+        model: &DiscreteActuator,
+        horizon: usize,
+        output_weight: f64,
+        move_weight: f64,
+        stroke_limit: f64,
+        velocity_limit: f64,
+    ) -> Result<Self, String> {
+        let p = horizon;
+        let mut s_yz = DMatrix::zeros(p, ESTIMATE_LEN);
+        let mut s_vz = DMatrix::zeros(p, ESTIMATE_LEN);
+        let zero_u = vec![0.0; p];
+        for j in 0..ESTIMATE_LEN {
+            let (y, v) = simulate(model, &Vector4::ith(j, 1.0), &zero_u);
+            s_yz.set_column(j, &DVector::from_vec(y));
+            s_vz.set_column(j, &DVector::from_vec(v));
+        }
+        let mut s_yu = DMatrix::zeros(p, p);
+        let mut s_vu = DMatrix::zeros(p, p);
+        for j in 0..p {
+            let mut u = vec![0.0; p];
+            u[j] = 1.0;
+            let (y, v) = simulate(model, &Vector4::zeros(), &u);
+            s_yu.set_column(j, &DVector::from_vec(y));
+            s_vu.set_column(j, &DVector::from_vec(v));
+        }
+        let w2 = output_weight * output_weight;
+        let mut d = DMatrix::identity(p, p);
+        for i in 1..p {
+            d[(i, i - 1)] = -1.0;
+        }
+        let h = (s_yu.transpose() * &s_yu * w2 + d.transpose() * &d * move_weight) * 2.0;
+        let h = (&h + h.transpose()) * 0.5;
+        let mut q_z = s_yu.transpose() * &s_yz * (2.0 * w2);
+        q_z[(0, 3)] -= 2.0 * move_weight;
+        let q_r = -(s_yu.transpose() * DVector::from_element(p, 1.0)) * (2.0 * w2);
+        let a = DMatrix::from_fn(4 * p, p, |i, j| match i / p {
+            0 => s_yu[(i % p, j)],
+            1 => -s_yu[(i % p, j)],
+            2 => s_vu[(i % p, j)],
+            _ => -s_vu[(i % p, j)],
+        });
+        let qp = DenseQp::new(h, a)?;
+        Ok(MpcDesign {
+            horizon,
+            s_yz,
+            s_yu,
+            s_vz,
+            s_vu,
+            q_z,
+            q_r,
+            output_weight,
+            move_weight,
+            stroke_limit,
+            velocity_limit,
+            qp,
+        })
+    }
+
+    /// The horizon P.
+    pub fn horizon(&self) -> usize {
+        self.horizon
+    }
+
+    /// The fixed QP (Hessian and constraint matrix).
+    pub fn qp(&self) -> &DenseQp {
+        &self.qp
+    }
+
+    /// The linear term q of the cost for the estimate zeta and the extrapolated reference (mm).
+    pub fn linear_term(&self, zeta: &Vector4<f64>, r_hat: f64) -> DVector<f64> {
+        &self.q_z * zeta + &self.q_r * r_hat
+    }
+
+    /// The constraint bounds b(zeta).
+    pub fn bounds(&self, zeta: &Vector4<f64>) -> DVector<f64> {
+        let y0 = &self.s_yz * zeta;
+        let v0 = &self.s_vz * zeta;
+        let p = self.horizon;
+        DVector::from_fn(4 * p, |i, _| match i / p {
+            0 => self.stroke_limit - y0[i % p],
+            1 => self.stroke_limit + y0[i % p],
+            2 => self.velocity_limit - v0[i % p],
+            _ => self.velocity_limit + v0[i % p],
+        })
+    }
+
+    /// Predicted measured displacement Y (mm) and velocity V (mm/s) at k+1..k+P under the plan U.
+    pub fn predict(&self, zeta: &Vector4<f64>, u: &DVector<f64>) -> (DVector<f64>, DVector<f64>) {
+        (
+            &self.s_yz * zeta + &self.s_yu * u,
+            &self.s_vz * zeta + &self.s_vu * u,
+        )
+    }
+
+    /// The cost (weighted squared tracking errors plus weighted squared increments) of a plan,
+    /// evaluated directly from the prediction (for tests and diagnostics).
+    pub fn cost(&self, zeta: &Vector4<f64>, r_hat: f64, u: &DVector<f64>) -> f64 {
+        let (output_weight, move_weight) = (self.output_weight, self.move_weight);
+        let (y, _) = self.predict(zeta, u);
+        let tracking: f64 = y
+            .iter()
+            .map(|yi| (output_weight * (r_hat - yi)).powi(2))
+            .sum();
+        let mut before = zeta[3];
+        let mut moves = 0.0;
+        for &ui in u.iter() {
+            moves += (ui - before).powi(2);
+            before = ui;
+        }
+        tracking + move_weight * moves
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmu_damper::actuator::ActuatorModel;
+
+    /// 1/2 U^T H U + q^T U differs from the directly evaluated cost by a U-independent constant.
+    #[test]
+    fn quadratic_form_matches_direct_cost() {
+        let model = DiscreteActuator::new(&ActuatorModel::PAPER, 1.0 / 1024.0, 1.0 / 4096.0);
+        let mpc = MpcDesign::new(&model, 10, 64.072, 0.1, 250.0, 100.0).unwrap();
+        let zeta = Vector4::new(1.5, -20.0, 0.3, 1.2);
+        let r_hat = 2.5;
+        let q = mpc.linear_term(&zeta, r_hat);
+        let form = |u: &DVector<f64>| 0.5 * (u.transpose() * mpc.qp().hessian() * u)[0] + q.dot(u);
+        let u1 = DVector::from_fn(10, |i, _| (i as f64 * 0.7).sin());
+        let u2 = DVector::from_fn(10, |i, _| 3.0 - i as f64 * 0.2);
+        let c1 = mpc.cost(&zeta, r_hat, &u1) - form(&u1);
+        let c2 = mpc.cost(&zeta, r_hat, &u2) - form(&u2);
+        assert!((c1 - c2).abs() < 1e-9 * c1.abs().max(1.0), "{c1} vs {c2}");
+        // The prediction matrices reproduce the direct simulation.
+        let (y, v) = mpc.predict(&zeta, &u1);
+        let (ys, vs) = simulate(&model, &zeta, u1.as_slice());
+        for i in 0..10 {
+            assert!((y[i] - ys[i]).abs() < 1e-12 && (v[i] - vs[i]).abs() < 1e-10);
+        }
+    }
+}
