@@ -19,7 +19,8 @@ use srths_numerics::{SIM_STEP, rk4_step, substeps};
 ///
 /// Voltage: at the start of each internal step the bang-bang rule
 /// ([`crate::voltage::bang_bang`]) reads the signs of x_m and v_d and sets V_max if the piston
-/// moves away from the centre (x_m v_d > 0), V_min otherwise (so at x_m = 0 or v_d = 0: V_min);
+/// moves away from the centre (sign(x_m) = sign(v_d), both non-zero), V_min otherwise (so at
+/// x_m = 0 or v_d = 0: V_min);
 /// the voltage is held over that internal step. [`Damper::voltage`] is the one applied in the
 /// last internal step (before the first step: the rule applied to the initial state), and
 /// [`Damper::force`] is evaluated with it: at a switching instant the reported force is the left
