@@ -7,6 +7,7 @@
 
 use cpu_time::ThreadTime;
 use fmu_damper::actuator::{Actuator, ActuatorModel};
+use fmu_damper::noise::LoadCellNoise;
 use fmu_damper::{Damper, DamperParams};
 use srths_numerics::SIM_STEP;
 use std::hint::black_box;
@@ -38,6 +39,12 @@ fn main() {
         act.displacement()
     });
     println!("actuator alone (RK4, 2 states): {actuator_ns:.1} ns per step");
+
+    let noise_ns = best_ns_per_step(steps, || {
+        let mut noise = LoadCellNoise::new(1940, 2.18, true);
+        (0..steps).map(|_| noise.advance()).sum()
+    });
+    println!("load-cell noise draw alone: {noise_ns:.1} ns per draw");
 
     for (label, noise_on) in [("noise on ", true), ("noise off", false)] {
         let params = DamperParams {

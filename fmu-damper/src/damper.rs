@@ -20,21 +20,61 @@ use srths_numerics::{SIM_STEP, rk4_step, substeps};
 /// Voltage: at the start of each internal step the bang-bang rule
 /// ([`crate::voltage::bang_bang`]) reads the signs of x_m and v_d and sets V_max if the piston
 /// moves away from the centre (sign(x_m) = sign(v_d), both non-zero), V_min otherwise (so at
-/// x_m = 0 or v_d = 0: V_min);
-/// the voltage is held over that internal step. [`Damper::voltage`] is the one applied in the
-/// last internal step (before the first step: the rule applied to the initial state), and
-/// [`Damper::force`] is evaluated with it: at a switching instant the reported force is the left
-/// limit, the new voltage acting from the next step on, as with a sampled voltage controller.
+/// x_m = 0 or v_d = 0: V_min); the voltage is held over that internal step. [`Damper::voltage`]
+/// is the one applied in the last internal step (before the first step: the rule applied to the
+/// initial state), and [`Damper::force`] is evaluated with it: at a switching instant the
+/// reported force is the left limit, the new voltage acting from the next step on, as with a
+/// sampled voltage controller. The voltage does not feed back into the state (the actuator is
+/// position controlled): it only sets the force coefficients.
 ///
 /// Load cell: one noise draw per communication step, at its end, for the measured force
 /// reported at the new time; one more is drawn at construction for t = 0. The serde form holds
-/// the generator's position, so a restored damper replays the same draws bit for bit.
+/// the generator's position, so a restored damper replays the same draws bit for bit
+/// (serde_json needs its `float_roundtrip` feature for that; postcard is exact as it is).
+/// Deserialisation checks the parameters, that the state is finite with |w| <= 1 and that the
+/// voltage is v_min or v_max.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "DamperSnapshot")]
 pub struct Damper {
     params: DamperParams,
     state: Vector3<f64>,
     voltage: f64,
     noise: LoadCellNoise,
+}
+
+/// The serde form of [`Damper`] before its checks.
+#[derive(Deserialize)]
+struct DamperSnapshot {
+    params: DamperParams,
+    state: Vector3<f64>,
+    voltage: f64,
+    noise: LoadCellNoise,
+}
+
+impl TryFrom<DamperSnapshot> for Damper {
+    type Error = String;
+
+    fn try_from(s: DamperSnapshot) -> Result<Self, String> {
+        s.params.validate()?;
+        if !(s.state.iter().all(|x| x.is_finite()) && s.state[2].abs() <= 1.0) {
+            return Err(format!(
+                "damper state [x_m, x_m', w] must be finite with |w| <= 1, got {:?}",
+                s.state.as_slice()
+            ));
+        }
+        if s.voltage != s.params.v_min && s.voltage != s.params.v_max {
+            return Err(format!(
+                "damper voltage must be v_min or v_max, got {} V",
+                s.voltage
+            ));
+        }
+        Ok(Damper {
+            params: s.params,
+            state: s.state,
+            voltage: s.voltage,
+            noise: s.noise,
+        })
+    }
 }
 
 /// Rate of the state [x_m, x_m', w] under the held command `u` (m): the actuator's, and the Dahl

@@ -116,3 +116,26 @@ fn noise_off_reports_the_generated_force_and_keeps_drawing() {
     assert_eq!(gen_of(&off), gen_of(&on));
     assert_ne!(gen_of(&on), gen_of(&Damper::new(&P).unwrap()));
 }
+
+#[test]
+fn a_tampered_snapshot_is_rejected() {
+    let d = Damper::new(&P).unwrap();
+    let mut value = serde_json::to_value(&d).unwrap();
+    value["params"]["rho"] = serde_json::json!(-1.0);
+    let err = serde_json::from_value::<Damper>(value)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("rho"), "{err}");
+    let mut value = serde_json::to_value(&d).unwrap();
+    value["state"][2] = serde_json::json!(1.5);
+    let err = serde_json::from_value::<Damper>(value)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("|w| <= 1"), "{err}");
+    let mut value = serde_json::to_value(&d).unwrap();
+    value["voltage"] = serde_json::json!(7.0);
+    let err = serde_json::from_value::<Damper>(value)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("voltage"), "{err}");
+}
