@@ -1,1 +1,22 @@
-//! FMI 2.0 CS layer.
+//! The FMI 2.0 Co-Simulation export layer of srths.
+//!
+//! A model implements the safe [`Model`] trait (its variable table, initialise, calculate
+//! outputs, do a step; its state is serde-serialisable); this crate owns everything else: the
+//! instances, the FMI 2.0 state machine ([`instance`]), the C API with its pointer checks and
+//! panic barrier ([`abi`]), and the model description generated from the variable table
+//! ([`description`]). A model crate stays a plain Rust library; a thin `cdylib` crate per FMU
+//! calls [`export_fmu!`] to emit the 34 C symbols, so the master can link all models at once.
+
+pub mod abi;
+pub mod description;
+pub mod instance;
+pub mod model;
+pub mod units;
+pub mod values;
+pub mod variable;
+
+pub use description::{guid, model_description};
+pub use instance::{FmiError, Instance, Phase, Status};
+pub use model::{Messages, Model, ModelInfo};
+pub use values::{Value, Values};
+pub use variable::{Causality, Initial, Kind, Range, Variability, Variable};

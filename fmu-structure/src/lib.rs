@@ -11,3 +11,6 @@ pub mod structure;
 pub use frame::FrameMatrices;
 pub use params::StructureParams;
 pub use structure::Structure;
+
+/// The FMI 2.0 Co-Simulation model of the structure (variable table and Model impl).
+pub mod fmu;

@@ -1,1 +1,2 @@
-// exports: wired once the FMI layer lands
+//! The C exports of the structure FMU (modelIdentifier `srths_structure`).
+srths_fmi::export_fmu!(fmu_structure::fmu::StructureFmu);

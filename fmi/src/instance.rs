@@ -1,0 +1,676 @@
+//! One FMU instance in plain Rust: its values, its model, and the FMI 2.0 Co-Simulation state
+//! machine. Every rule that the standard imposes on a call sequence lives here; the C ABI in
+//! [`crate::abi`] only converts pointers and statuses.
+//!
+//! Error policy: a call that is illegal in the current state, names an unknown value reference,
+//! has the wrong type, or carries a value outside its range is rejected with fmi2Error and
+//! changes nothing (the instance stays usable). A failure of the model itself during a step
+//! moves the instance to the Error state, from which only getters, fmi2SetFMUstate, fmi2Reset
+//! and fmi2FreeInstance are accepted. A panic inside the model moves it to the Fatal state.
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::model::{Messages, Model};
+use crate::values::{Value, Values};
+use crate::variable::{Kind, Variable, check_table};
+
+/// FMI 2.0 status codes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(i32)]
+pub enum Status {
+    /// fmi2OK.
+    Ok = 0,
+    /// fmi2Warning.
+    Warning = 1,
+    /// fmi2Discard.
+    Discard = 2,
+    /// fmi2Error.
+    Error = 3,
+    /// fmi2Fatal.
+    Fatal = 4,
+}
+
+/// The states of the FMI 2.0 Co-Simulation state machine that these FMUs can be in (they
+/// never return fmi2Pending or fmi2Discard, so stepFailed, stepPending and stepCanceled do
+/// not occur).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    Initialization,
+    /// Initialised; ready for fmi2DoStep (the standard's slaveInitialized / stepComplete).
+    StepComplete,
+    /// After fmi2Terminate.
+    Terminated,
+    /// The model failed; see the module docs.
+    Error,
+    /// A panic was caught; only fmi2FreeInstance remains.
+    Fatal,
+}
+
+impl Phase {
+    fn name(self) -> &'static str {
+        match self {
+            Phase::Instantiated => "Instantiated",
+            Phase::Initialization => "InitializationMode",
+            Phase::StepComplete => "StepComplete",
+            Phase::Terminated => "Terminated",
+            Phase::Error => "Error",
+            Phase::Fatal => "Fatal",
+        }
+    }
+}
+
+/// A rejected or failed call: the status to return and the reason to log.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FmiError {
+    /// fmi2Error or fmi2Fatal (or fmi2Discard for an unavailable status).
+    pub status: Status,
+    /// The reason, logged under the instance's name.
+    pub message: String,
+}
+
+impl FmiError {
+    /// An fmi2Error with a message.
+    pub fn error(message: impl Into<String>) -> Self {
+        FmiError {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+}
+
+/// Log categories declared in every model description, in mask-bit order.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Life-cycle events and model information (initialisation, reset, solver statistics)",
+    ),
+    (
+        "logStatusWarning",
+        "Calls that returned or logged a warning",
+    ),
+    (
+        "logStatusError",
+        "Calls that returned fmi2Error, with the reason",
+    ),
+    (
+        "logStatusFatal",
+        "Calls that returned fmi2Fatal (a caught internal panic)",
+    ),
+];
+
+/// Index of a log category in [`LOG_CATEGORIES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    /// logEvents.
+    Events = 0,
+    /// logStatusWarning.
+    Warning = 1,
+    /// logStatusError.
+    Error = 2,
+    /// logStatusFatal.
+    Fatal = 3,
+}
+
+/// One message waiting to be passed to the host's logger.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LogRecord {
+    /// The status the message is logged with.
+    pub status: Status,
+    /// Its category.
+    pub category: Category,
+    /// The text (not yet escaped for the logger's format syntax).
+    pub message: String,
+}
+
+const STATE_MAGIC: &[u8; 8] = b"srthsFS\x01";
+
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "M: Model")]
+struct Snapshot<M> {
+    phase: Phase,
+    time: f64,
+    stop_time: Option<f64>,
+    values: Values,
+    model: Option<M>,
+    model_stale: bool,
+    outputs_stale: bool,
+}
+
+/// One FMU instance.
+pub struct Instance<M: Model> {
+    name: String,
+    guid: String,
+    s: Snapshot<M>,
+    log_mask: u32,
+    log: Vec<LogRecord>,
+}
+
+fn check_phase(phase: Phase, allowed: &[Phase], function: &str) -> Result<(), FmiError> {
+    if allowed.contains(&phase) {
+        Ok(())
+    } else {
+        Err(FmiError::error(format!(
+            "{function}: illegal call in state {} (allowed in: {})",
+            phase.name(),
+            allowed
+                .iter()
+                .map(|p| p.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )))
+    }
+}
+
+use Phase::*;
+const GETTABLE: &[Phase] = &[Initialization, StepComplete, Terminated, Error];
+const SETTABLE: &[Phase] = &[Instantiated, Initialization, StepComplete];
+const ALIVE: &[Phase] = &[
+    Instantiated,
+    Initialization,
+    StepComplete,
+    Terminated,
+    Error,
+];
+
+impl<M: Model> Instance<M> {
+    /// A new instance at its start values, after the checks of fmi2Instantiate: the variable
+    /// table obeys the rules, the type is Co-Simulation and the GUID matches.
+    pub fn new(
+        name: &str,
+        guid: &str,
+        co_simulation: bool,
+        logging_on: bool,
+    ) -> Result<Self, String> {
+        check_table(M::VARIABLES).map_err(|e| format!("model {}: {e}", M::INFO.model_name))?;
+        if !co_simulation {
+            return Err(
+                "this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)".into(),
+            );
+        }
+        let own = crate::description::guid::<M>();
+        if guid != own {
+            return Err(format!(
+                "GUID mismatch: the host passed {guid}, this binary is {own}"
+            ));
+        }
+        if name.is_empty() {
+            return Err("instanceName is empty".into());
+        }
+        Ok(Instance {
+            name: name.to_owned(),
+            guid: own,
+            s: Self::start(),
+            log_mask: if logging_on {
+                u32::MAX
+            } else {
+                Self::errors_only()
+            },
+            log: Vec::new(),
+        })
+    }
+
+    fn errors_only() -> u32 {
+        (1 << Category::Error as u32) | (1 << Category::Fatal as u32)
+    }
+
+    fn start() -> Snapshot<M> {
+        Snapshot {
+            phase: Instantiated,
+            time: 0.0,
+            stop_time: None,
+            values: Values::start(M::VARIABLES),
+            model: None,
+            model_stale: true,
+            outputs_stale: true,
+        }
+    }
+
+    /// The instance name given at instantiation.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The current state of the state machine.
+    pub fn phase(&self) -> Phase {
+        self.s.phase
+    }
+
+    /// The current communication time (s).
+    pub fn time(&self) -> f64 {
+        self.s.time
+    }
+
+    /// The model, once initialised.
+    pub fn model(&self) -> Option<&M> {
+        self.s.model.as_ref()
+    }
+
+    /// Takes the messages collected since the last call (already filtered by the log mask).
+    pub fn take_log(&mut self) -> Vec<LogRecord> {
+        std::mem::take(&mut self.log)
+    }
+
+    /// Records a message if its category is enabled.
+    pub fn log(&mut self, status: Status, category: Category, message: String) {
+        if self.log_mask & (1 << category as u32) != 0 {
+            self.log.push(LogRecord {
+                status,
+                category,
+                message,
+            });
+        }
+    }
+
+    fn forward(&mut self, msg: Messages) {
+        for m in msg.events {
+            self.log(Status::Ok, Category::Events, m);
+        }
+        for m in msg.warnings {
+            self.log(Status::Warning, Category::Warning, m);
+        }
+    }
+
+    /// Marks the instance Fatal after a caught panic.
+    pub fn set_fatal(&mut self) {
+        self.s.phase = Fatal;
+    }
+
+    /// fmi2SetDebugLogging: with no categories, switches every category; otherwise the named ones.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), FmiError> {
+        check_phase(self.s.phase, ALIVE, "fmi2SetDebugLogging")?;
+        let mut mask = 0u32;
+        if categories.is_empty() {
+            mask = u32::MAX;
+        }
+        for c in categories {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
+                Some(i) => mask |= 1 << i,
+                None if *c == "logAll" => mask = u32::MAX,
+                None => {
+                    return Err(FmiError::error(format!(
+                        "fmi2SetDebugLogging: unknown log category '{c}' (known: {}, logAll)",
+                        LOG_CATEGORIES
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                }
+            }
+        }
+        if on {
+            self.log_mask |= mask;
+        } else {
+            self.log_mask &= !mask;
+        }
+        Ok(())
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmiError> {
+        check_phase(self.s.phase, &[Instantiated], "fmi2SetupExperiment")?;
+        if !start.is_finite() {
+            return Err(FmiError::error(format!(
+                "fmi2SetupExperiment: startTime {start} is not finite"
+            )));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(FmiError::error(format!(
+                "fmi2SetupExperiment: stopTime {stop} is not a finite time >= startTime {start}"
+            )));
+        }
+        self.s.time = start;
+        self.s.stop_time = stop;
+        Ok(())
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), FmiError> {
+        check_phase(self.s.phase, &[Instantiated], "fmi2EnterInitializationMode")?;
+        self.s.phase = Initialization;
+        self.s.model_stale = true;
+        Ok(())
+    }
+
+    /// Builds the model from the current parameters if they changed (initialisation mode), and
+    /// brings the outputs up to date with the inputs.
+    fn refresh(&mut self, function: &str) -> Result<(), FmiError> {
+        if self.s.phase == Initialization && (self.s.model_stale || self.s.model.is_none()) {
+            let mut msg = Messages::default();
+            let built = M::initialize(&self.s.values, &mut msg);
+            self.forward(msg);
+            let model = built.map_err(|e| FmiError::error(format!("{function}: {e}")))?;
+            self.s.model = Some(model);
+            self.s.model_stale = false;
+            self.s.outputs_stale = true;
+        }
+        if self.s.outputs_stale
+            && let Some(model) = &self.s.model
+        {
+            model.calculate(&mut self.s.values);
+            self.s.outputs_stale = false;
+        }
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode: builds the model (errors name the offending parameters).
+    pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
+        check_phase(
+            self.s.phase,
+            &[Initialization],
+            "fmi2ExitInitializationMode",
+        )?;
+        self.refresh("fmi2ExitInitializationMode")?;
+        self.s.phase = StepComplete;
+        let info = format!(
+            "initialised {} at t = {} s",
+            M::INFO.model_name,
+            self.s.time
+        );
+        self.log(Status::Ok, Category::Events, info);
+        Ok(())
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<(), FmiError> {
+        check_phase(self.s.phase, &[StepComplete], "fmi2Terminate")?;
+        self.s.phase = Terminated;
+        Ok(())
+    }
+
+    /// fmi2Reset: back to the start values in the Instantiated state.
+    pub fn reset(&mut self) -> Result<(), FmiError> {
+        check_phase(self.s.phase, ALIVE, "fmi2Reset")?;
+        self.s = Self::start();
+        self.log(Status::Ok, Category::Events, "reset to start values".into());
+        Ok(())
+    }
+
+    fn variable(
+        &self,
+        vr: u32,
+        type_name: &str,
+        function: &str,
+    ) -> Result<&'static Variable, FmiError> {
+        match M::VARIABLES.get(vr as usize) {
+            Some(v) if v.type_name() == type_name => Ok(v),
+            Some(v) => Err(FmiError::error(format!(
+                "{function}: value reference {vr} is '{}', a {} variable, not {type_name}",
+                v.name,
+                v.type_name()
+            ))),
+            None => Err(FmiError::error(format!(
+                "{function}: unknown value reference {vr} (this FMU has {} variables)",
+                M::VARIABLES.len()
+            ))),
+        }
+    }
+
+    /// Reads the values of `vrs` of one type into `out` via `read`.
+    fn get<T>(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [T],
+        type_name: &str,
+        function: &str,
+        read: impl Fn(&Value) -> T,
+    ) -> Result<(), FmiError> {
+        check_phase(self.s.phase, GETTABLE, function)?;
+        if vrs.len() != out.len() {
+            return Err(FmiError::error(format!(
+                "{function}: {} references but {} values",
+                vrs.len(),
+                out.len()
+            )));
+        }
+        for &vr in vrs {
+            self.variable(vr, type_name, function)?;
+        }
+        self.refresh(function)?;
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = read(self.s.values.get(vr).expect("checked above"));
+        }
+        Ok(())
+    }
+
+    /// Checks every (vr, value) pair first, then writes them all (a rejected call writes nothing).
+    fn set<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        xs: &[T],
+        type_name: &str,
+        function: &str,
+        check: impl Fn(&Variable, T) -> Result<Value, String>,
+    ) -> Result<(), FmiError> {
+        check_phase(self.s.phase, SETTABLE, function)?;
+        if vrs.len() != xs.len() {
+            return Err(FmiError::error(format!(
+                "{function}: {} references but {} values",
+                vrs.len(),
+                xs.len()
+            )));
+        }
+        let initialized = self.s.phase == StepComplete;
+        let mut checked = Vec::with_capacity(vrs.len());
+        for (&vr, &x) in vrs.iter().zip(xs) {
+            let v = self.variable(vr, type_name, function)?;
+            if !v.settable(initialized) {
+                return Err(FmiError::error(format!(
+                    "{function}: '{}' ({:?}, {:?}) cannot be set in state {}",
+                    v.name,
+                    v.causality,
+                    v.variability,
+                    self.s.phase.name()
+                )));
+            }
+            let value = check(v, x)
+                .map_err(|e| FmiError::error(format!("{function}: '{}': {e}", v.name)))?;
+            checked.push((vr, value));
+        }
+        for (vr, value) in checked {
+            *self.s.values.get_mut(vr).expect("checked above") = value;
+        }
+        if self.s.phase == Initialization {
+            self.s.model_stale = true;
+        }
+        self.s.outputs_stale = true;
+        Ok(())
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
+        self.get(vrs, out, "Real", "fmi2GetReal", |v| match v {
+            Value::Real(x) => *x,
+            _ => unreachable!("type checked"),
+        })
+    }
+
+    /// fmi2GetInteger.
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
+        self.get(vrs, out, "Integer", "fmi2GetInteger", |v| match v {
+            Value::Integer(x) => *x,
+            _ => unreachable!("type checked"),
+        })
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
+        self.get(vrs, out, "Boolean", "fmi2GetBoolean", |v| match v {
+            Value::Boolean(x) => *x,
+            _ => unreachable!("type checked"),
+        })
+    }
+
+    /// fmi2GetString (copies; the ABI keeps the C strings alive until the next call).
+    pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), FmiError> {
+        self.get(vrs, out, "String", "fmi2GetString", |v| match v {
+            Value::String(x) => x.clone(),
+            _ => unreachable!("type checked"),
+        })
+    }
+
+    /// fmi2SetReal: every value must be finite and inside its variable's range.
+    pub fn set_real(&mut self, vrs: &[u32], xs: &[f64]) -> Result<(), FmiError> {
+        self.set(vrs, xs, "Real", "fmi2SetReal", |v, x| {
+            v.range.check(x)?;
+            Ok(Value::Real(x))
+        })
+    }
+
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, vrs: &[u32], xs: &[i32]) -> Result<(), FmiError> {
+        self.set(vrs, xs, "Integer", "fmi2SetInteger", |v, x| {
+            v.range.check(x as f64)?;
+            Ok(Value::Integer(x))
+        })
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vrs: &[u32], xs: &[bool]) -> Result<(), FmiError> {
+        self.set(vrs, xs, "Boolean", "fmi2SetBoolean", |_, x| {
+            Ok(Value::Boolean(x))
+        })
+    }
+
+    /// fmi2SetString.
+    pub fn set_string(&mut self, vrs: &[u32], xs: &[&str]) -> Result<(), FmiError> {
+        self.set(vrs, xs, "String", "fmi2SetString", |_, x| {
+            Ok(Value::String(x.to_owned()))
+        })
+    }
+
+    /// fmi2DoStep from `t` (s) by `h` (s). `t` must equal the FMU's time up to rounding
+    /// (1e-9 relative to max(1 s, |t|)); the FMU's time becomes `t + h`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
+        check_phase(self.s.phase, &[StepComplete], "fmi2DoStep")?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(FmiError::error(format!(
+                "fmi2DoStep: communicationStepSize {h} is not a positive finite number"
+            )));
+        }
+        if !t.is_finite() || (t - self.s.time).abs() > 1e-9 * self.s.time.abs().max(1.0) {
+            return Err(FmiError::error(format!(
+                "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {} s",
+                self.s.time
+            )));
+        }
+        if let Some(stop) = self.s.stop_time
+            && t + h > stop + 1e-9 * stop.abs().max(1.0)
+        {
+            return Err(FmiError::error(format!(
+                "fmi2DoStep: step to {} s passes stopTime {stop} s",
+                t + h
+            )));
+        }
+        let model = self
+            .s
+            .model
+            .as_mut()
+            .expect("a model exists in StepComplete");
+        let mut msg = Messages::default();
+        let result = model.do_step(&self.s.values, t, h, &mut msg);
+        self.forward(msg);
+        if let Err(e) = result {
+            self.s.phase = Error;
+            return Err(FmiError::error(format!("fmi2DoStep at t = {t} s: {e}")));
+        }
+        self.s.time = t + h;
+        self.s.outputs_stale = true;
+        Ok(())
+    }
+
+    /// The last successful communication time, for fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&self) -> Result<f64, FmiError> {
+        check_phase(
+            self.s.phase,
+            &[StepComplete, Terminated, Error],
+            "fmi2GetRealStatus",
+        )?;
+        Ok(self.s.time)
+    }
+
+    /// Serialises the complete instance state (time, values, model, state-machine state) into a
+    /// self-checking byte string: magic, GUID digest, length, payload, SHA-256 of all before.
+    pub fn serialize_state(&self) -> Result<Vec<u8>, FmiError> {
+        check_phase(self.s.phase, ALIVE, "fmi2GetFMUstate")?;
+        let payload = postcard::to_stdvec(&self.s)
+            .map_err(|e| FmiError::error(format!("fmi2GetFMUstate: cannot serialise: {e}")))?;
+        let mut out = Vec::with_capacity(payload.len() + 64);
+        out.extend_from_slice(STATE_MAGIC);
+        out.extend_from_slice(&Sha256::digest(self.guid.as_bytes())[..16]);
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&payload);
+        let check = Sha256::digest(&out);
+        out.extend_from_slice(&check);
+        Ok(out)
+    }
+
+    /// Restores a state made by [`Instance::serialize_state`]; a corrupted, truncated or
+    /// foreign byte string is rejected and changes nothing.
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<(), FmiError> {
+        check_phase(self.s.phase, ALIVE, "fmi2SetFMUstate")?;
+        let bad = |why: &str| {
+            Err(FmiError::error(format!(
+                "fmi2SetFMUstate: rejected FMU state: {why}"
+            )))
+        };
+        let head = STATE_MAGIC.len() + 16 + 8;
+        if bytes.len() < head + 32 {
+            return bad("too short");
+        }
+        if &bytes[..8] != STATE_MAGIC {
+            return bad("not an srths FMU state (bad magic)");
+        }
+        if bytes[8..24] != Sha256::digest(self.guid.as_bytes())[..16] {
+            return bad("made by another FMU (GUID differs)");
+        }
+        let len = u64::from_le_bytes(bytes[24..32].try_into().expect("8 bytes")) as usize;
+        if bytes.len() != head + len + 32 {
+            return bad("length does not match");
+        }
+        if Sha256::digest(&bytes[..head + len])[..] != bytes[head + len..] {
+            return bad("checksum mismatch (corrupted)");
+        }
+        match postcard::from_bytes::<Snapshot<M>>(&bytes[head..head + len]) {
+            Ok(s) => {
+                self.s = s;
+                Ok(())
+            }
+            Err(e) => bad(&format!("cannot decode: {e}")),
+        }
+    }
+
+    /// Checks that a state byte string would be accepted (fmi2DeSerializeFMUstate), without
+    /// applying it.
+    pub fn check_state(&self, bytes: &[u8]) -> Result<(), FmiError> {
+        let mut probe = Instance::<M> {
+            name: self.name.clone(),
+            guid: self.guid.clone(),
+            s: Self::start(),
+            log_mask: 0,
+            log: Vec::new(),
+        };
+        probe.deserialize_state(bytes).map_err(|e| FmiError {
+            status: e.status,
+            message: e
+                .message
+                .replace("fmi2SetFMUstate", "fmi2DeSerializeFMUstate"),
+        })
+    }
+}
+
+/// The typed start value of a variable, for documentation and tests.
+pub fn start_value(v: &Variable) -> Option<Value> {
+    match v.kind {
+        Kind::Real(s) => s.map(Value::Real),
+        Kind::Integer(s) => s.map(Value::Integer),
+        Kind::Boolean(s) => s.map(Value::Boolean),
+        Kind::String(s) => s.map(|s| Value::String(s.to_owned())),
+    }
+}

@@ -1,0 +1,71 @@
+//! The safe trait a model implements to become an FMI 2.0 Co-Simulation FMU. A model never sees
+//! a C pointer: it reads and writes [`Values`] and reports errors as `Err(String)`.
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::values::Values;
+use crate::variable::Variable;
+
+/// Static facts about a model that go into its model description and its FMU.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    /// `modelName` of the model description.
+    pub model_name: &'static str,
+    /// `modelIdentifier`: the name of the shared library and of the `.fmu` file.
+    pub model_identifier: &'static str,
+    /// One-line description of the model.
+    pub description: &'static str,
+    /// Model version (the crate version).
+    pub version: &'static str,
+    /// The FMU's `documentation/index.html`: what the model computes and every decision it takes.
+    pub documentation: &'static str,
+    /// Default communication step of the DefaultExperiment (s).
+    pub default_step: f64,
+}
+
+/// Messages a model emits during a call, forwarded to the FMU's logger by the layer.
+#[derive(Debug, Default)]
+pub struct Messages {
+    pub(crate) events: Vec<String>,
+    pub(crate) warnings: Vec<String>,
+}
+
+impl Messages {
+    /// An informational message (log category `logEvents`).
+    pub fn event(&mut self, msg: impl Into<String>) {
+        self.events.push(msg.into());
+    }
+
+    /// A warning (log category `logStatusWarning`); the call still returns fmi2OK.
+    pub fn warning(&mut self, msg: impl Into<String>) {
+        self.warnings.push(msg.into());
+    }
+}
+
+/// A co-simulation model. The layer owns the instance, its values and the FMI state machine;
+/// the model only builds itself from parameters, computes outputs and advances in time.
+pub trait Model: Sized + Send + Serialize + DeserializeOwned + 'static {
+    /// Static facts for the model description.
+    const INFO: ModelInfo;
+    /// The variable table (value reference = position).
+    const VARIABLES: &'static [Variable];
+
+    /// Builds the model from the parameter and input values (each already checked against its
+    /// range). Checks that involve several parameters belong here; the error names them.
+    fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String>;
+
+    /// Writes the calculated parameters and the outputs at the current state for the current
+    /// inputs into `values`.
+    fn calculate(&self, values: &mut Values);
+
+    /// Advances from communication point `t` (s) by `h` (s, positive) with the inputs in
+    /// `values` held over the step.
+    fn do_step(
+        &mut self,
+        values: &Values,
+        t: f64,
+        h: f64,
+        msg: &mut Messages,
+    ) -> Result<(), String>;
+}
