@@ -1,0 +1,37 @@
+//! One hybrid run: the units of a back end plus the ground motion, wired by
+//! [`crate::wiring::CONNECTIONS`], stepped by the Jacobi scheme.
+
+use crate::backend::UnitFactory;
+use crate::coupling::{Coupling, Series};
+use crate::substructure::{GroundMotionUnit, Substructure};
+use crate::wiring::{CONNECTIONS, ParameterValue, Probe};
+use anyhow::{Result, anyhow};
+use std::sync::Arc;
+
+/// Runs the hybrid loop over the whole excitation (`accel`, sampled every `step` seconds) and
+/// records `probes`. A panic inside a unit is turned into an error, so that a campaign goes on.
+pub fn run_hybrid(
+    factory: &mut dyn UnitFactory,
+    params: &[ParameterValue],
+    accel: &Arc<Vec<f64>>,
+    step: f64,
+    probes: &[Probe],
+) -> Result<Series> {
+    let run = std::panic::AssertUnwindSafe(|| -> Result<Series> {
+        let mut units = factory.build(params)?;
+        units.push(Box::new(GroundMotionUnit::shared(accel.clone())) as Box<dyn Substructure>);
+        let mut coupling = Coupling::new(units, CONNECTIONS, probes)?;
+        coupling.run(accel.len() - 1, step)
+    });
+    match std::panic::catch_unwind(run) {
+        Ok(r) => r,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<String>()
+                .map(String::as_str)
+                .or_else(|| payload.downcast_ref::<&str>().copied())
+                .unwrap_or("unknown panic");
+            Err(anyhow!("a unit panicked: {msg}"))
+        }
+    }
+}

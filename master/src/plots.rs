@@ -1,0 +1,217 @@
+//! The paper's run figures (MODEL.md section 8) from a recorded series, as PNG and SVG:
+//! Fig. 4 ground motion, Fig. 5 damper force, Fig. 7 tracking (target x1 vs measured x_m).
+
+use crate::coupling::Series;
+use anyhow::{Context, Result, anyhow, bail};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// Font files tried in turn (after `$SRTHS_FONT`): text needs one TrueType font.
+const FONT_CANDIDATES: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/Library/Fonts/Arial.ttf",
+];
+
+fn register_font() -> Result<()> {
+    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        let mut tried: Vec<PathBuf> = std::env::var_os("SRTHS_FONT").map(PathBuf::from).into_iter().collect();
+        tried.extend(FONT_CANDIDATES.iter().map(PathBuf::from));
+        for p in &tried {
+            if let Ok(bytes) = std::fs::read(p) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                    return Ok(());
+                }
+            }
+        }
+        Err(format!(
+            "no usable TrueType font for the figures (tried {tried:?}); set SRTHS_FONT to a .ttf file"
+        ))
+    })
+    .clone()
+    .map_err(|e| anyhow!(e))
+}
+
+/// One curve of a figure.
+struct Curve<'a> {
+    label: &'a str,
+    y: &'a [f64],
+    color: RGBColor,
+}
+
+/// A time-history figure: curves over `t`, scaled by `scale` for display.
+struct Figure<'a> {
+    file_stem: &'a str,
+    title: &'a str,
+    y_label: &'a str,
+    scale: f64,
+    curves: Vec<Curve<'a>>,
+    /// Time window shown (s).
+    window: (f64, f64),
+}
+
+fn draw<DB: DrawingBackend>(area: DrawingArea<DB, Shift>, t: &[f64], f: &Figure) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+    let (t0, t1) = f.window;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for c in &f.curves {
+        for (ti, y) in t.iter().zip(c.y) {
+            if *ti >= t0 && *ti <= t1 {
+                lo = lo.min(y * f.scale);
+                hi = hi.max(y * f.scale);
+            }
+        }
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        bail!("figure {}: nothing to draw", f.file_stem);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-12);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(f.title, ("sans-serif", 24))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+        .map_err(|e| anyhow!("{e:?}"))?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(f.y_label)
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| anyhow!("{e:?}"))?;
+    for c in &f.curves {
+        let color = c.color;
+        chart
+            .draw_series(LineSeries::new(
+                t.iter()
+                    .zip(c.y)
+                    .filter(|(ti, _)| **ti >= t0 && **ti <= t1)
+                    .map(|(ti, y)| (*ti, y * f.scale)),
+                color.stroke_width(1),
+            ))
+            .map_err(|e| anyhow!("{e:?}"))?
+            .label(c.label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    }
+    if f.curves.len() > 1 {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(|e| anyhow!("{e:?}"))?;
+    }
+    area.present().map_err(|e| anyhow!("{e:?}"))?;
+    Ok(())
+}
+
+fn write_both(dir: &Path, t: &[f64], f: &Figure) -> Result<Vec<PathBuf>> {
+    let png = dir.join(format!("{}.png", f.file_stem));
+    let svg = dir.join(format!("{}.svg", f.file_stem));
+    draw(
+        BitMapBackend::new(&png, (1200, 500)).into_drawing_area(),
+        t,
+        f,
+    )
+    .with_context(|| format!("drawing {}", png.display()))?;
+    draw(SVGBackend::new(&svg, (1200, 500)).into_drawing_area(), t, f)
+        .with_context(|| format!("drawing {}", svg.display()))?;
+    Ok(vec![png, svg])
+}
+
+/// Draws Figures 4, 5 and 7 of the paper into `dir`; returns the files written. Figure 7 shows
+/// the whole run and a zoom on the 2 s around the peak of x1.
+pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
+    register_font()?;
+    let t = &series.time;
+    let end = *t.last().context("empty series")?;
+    let x1 = series.column(crate::wiring::TARGET)?;
+    let xm = series.column(crate::wiring::MEASURED)?;
+    let k_peak = x1
+        .iter()
+        .enumerate()
+        .fold(0, |b, (k, v)| if v.abs() > x1[b].abs() { k } else { b });
+    let tp = t[k_peak];
+    let zoom = ((tp - 1.0).max(0.0), (tp + 1.0).min(end));
+    let figures = [
+        Figure {
+            file_stem: "fig4_ground_motion",
+            title: "Fig. 4: ground acceleration",
+            y_label: "a_g (m/s^2)",
+            scale: 1.0,
+            curves: vec![Curve {
+                label: "a_g",
+                y: series.column("a_g_m_s2")?,
+                color: BLUE,
+            }],
+            window: (0.0, end),
+        },
+        Figure {
+            file_stem: "fig5_damper_force",
+            title: "Fig. 5: MR damper force",
+            y_label: "f (N)",
+            scale: 1.0,
+            curves: vec![Curve {
+                label: "f",
+                y: series.column(crate::wiring::FORCE)?,
+                color: RED,
+            }],
+            window: (0.0, end),
+        },
+        Figure {
+            file_stem: "fig7_tracking",
+            title: "Fig. 7: tracking, target x1 vs measured x_m",
+            y_label: "displacement (mm)",
+            scale: 1e3,
+            curves: vec![
+                Curve {
+                    label: "target x1",
+                    y: x1,
+                    color: BLACK,
+                },
+                Curve {
+                    label: "measured x_m",
+                    y: xm,
+                    color: RED,
+                },
+            ],
+            window: (0.0, end),
+        },
+        Figure {
+            file_stem: "fig7_tracking_zoom",
+            title: "Fig. 7 (zoom on the peak): target x1 vs measured x_m",
+            y_label: "displacement (mm)",
+            scale: 1e3,
+            curves: vec![
+                Curve {
+                    label: "target x1",
+                    y: x1,
+                    color: BLACK,
+                },
+                Curve {
+                    label: "measured x_m",
+                    y: xm,
+                    color: RED,
+                },
+            ],
+            window: zoom,
+        },
+    ];
+    let mut files = Vec::new();
+    for f in &figures {
+        files.extend(write_both(dir, t, f)?);
+    }
+    Ok(files)
+}

@@ -1,0 +1,84 @@
+//! The interface the coupling engine drives: a unit with named real inputs and outputs that
+//! advances by fixed communication steps. Back ends: FMU instances ([`crate::fmu_backend`]),
+//! the plain Rust crates ([`crate::rust_backend`]) and the ground-motion source
+//! ([`GroundMotionUnit`]).
+
+use crate::excitation::Excitation;
+use anyhow::{Result, bail};
+
+/// A resolved variable of a unit (for FMUs: its value reference).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct VarHandle(pub u32);
+
+/// A coupled unit. Values are SI as declared by the unit's variables.
+pub trait Substructure: Send {
+    /// The unit's name in the wiring table.
+    fn name(&self) -> &str;
+    /// Resolves an input variable by name.
+    fn input(&self, var: &str) -> Result<VarHandle>;
+    /// Resolves an output variable by name.
+    fn output(&self, var: &str) -> Result<VarHandle>;
+    /// Sets inputs (`handles[i]` to `values[i]`), held over the next step.
+    fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()>;
+    /// Reads outputs at the current time into `values`.
+    fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()>;
+    /// Advances from `t` to `t + h` (s).
+    fn step(&mut self, t: f64, h: f64) -> Result<()>;
+}
+
+/// Resolves `var` in a fixed list of names; the error names the unit, the variable and the
+/// choices.
+pub fn resolve(unit: &str, kind: &str, names: &[&str], var: &str) -> Result<VarHandle> {
+    match names.iter().position(|n| *n == var) {
+        Some(i) => Ok(VarHandle(i as u32)),
+        None => bail!("unit {unit} has no {kind} {var:?} (it has {names:?})"),
+    }
+}
+
+/// The ground motion as a unit without inputs: output `a_g` (m/s^2) is the excitation sample
+/// at the current step.
+pub struct GroundMotionUnit {
+    accel: std::sync::Arc<Vec<f64>>,
+    k: usize,
+}
+
+/// Name of the ground-motion unit in the wiring table.
+pub const GROUND: &str = "ground";
+
+impl GroundMotionUnit {
+    /// A source that plays `excitation` from step 0.
+    pub fn new(excitation: &Excitation) -> Self {
+        Self::shared(std::sync::Arc::new(excitation.accel.clone()))
+    }
+
+    /// A source over samples shared between runs (campaign workers).
+    pub fn shared(accel: std::sync::Arc<Vec<f64>>) -> Self {
+        GroundMotionUnit { accel, k: 0 }
+    }
+}
+
+impl Substructure for GroundMotionUnit {
+    fn name(&self) -> &str {
+        GROUND
+    }
+    fn input(&self, var: &str) -> Result<VarHandle> {
+        resolve(GROUND, "input", &[], var)
+    }
+    fn output(&self, var: &str) -> Result<VarHandle> {
+        resolve(GROUND, "output", &["a_g"], var)
+    }
+    fn set_inputs(&mut self, _: &[VarHandle], _: &[f64]) -> Result<()> {
+        Ok(())
+    }
+    fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()> {
+        let Some(&a) = self.accel.get(self.k) else {
+            bail!("the ground motion ends at step {}", self.accel.len() - 1);
+        };
+        values[..handles.len()].fill(a);
+        Ok(())
+    }
+    fn step(&mut self, _t: f64, _h: f64) -> Result<()> {
+        self.k += 1;
+        Ok(())
+    }
+}

@@ -1,0 +1,153 @@
+//! The hybrid model's wiring as data (MODEL.md section 4, docs INTERFACES.md): which output feeds
+//! which input, which signals are recorded, and which campaign input sets which parameter. The
+//! stepping code reads these tables only; a new unit or another wiring changes nothing else.
+
+use crate::substructure::GROUND;
+
+/// Name of the numerical substructure (the frame).
+pub const STRUCTURE: &str = "structure";
+/// Name of the virtual physical substructure (actuator + MR damper).
+pub const DAMPER: &str = "damper";
+/// Name of the tracking controller.
+pub const CONTROLLER: &str = "controller";
+
+/// A variable of a unit in the wiring table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Port {
+    /// Unit name.
+    pub unit: &'static str,
+    /// Variable name in the unit (the FMU's model description name).
+    pub var: &'static str,
+}
+
+/// One connection: the value of `from` at t is set into `to` for the step t -> t + h.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Connection {
+    /// Source output.
+    pub from: Port,
+    /// Destination input.
+    pub to: Port,
+}
+
+const fn link(
+    from_unit: &'static str,
+    from_var: &'static str,
+    to_unit: &'static str,
+    to_var: &'static str,
+) -> Connection {
+    Connection {
+        from: Port {
+            unit: from_unit,
+            var: from_var,
+        },
+        to: Port {
+            unit: to_unit,
+            var: to_var,
+        },
+    }
+}
+
+/// The hybrid loop: ground motion into the frame, x1 as the controller's reference, the
+/// measured piston displacement as its measurement, its command to the actuator, and the
+/// measured (noisy) damper force back onto the frame.
+pub const CONNECTIONS: &[Connection] = &[
+    link(GROUND, "a_g", STRUCTURE, "a_g"),
+    link(STRUCTURE, "x[1]", CONTROLLER, "x_ref"),
+    link(DAMPER, "x_m", CONTROLLER, "x_meas"),
+    link(CONTROLLER, "u", DAMPER, "u"),
+    link(DAMPER, "f_measured", STRUCTURE, "f"),
+];
+
+/// A recorded signal: column name in the time-series CSV and the output it samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Probe {
+    /// Column name (with its unit).
+    pub column: &'static str,
+    /// Sampled output.
+    pub port: Port,
+}
+
+const fn probe(column: &'static str, unit: &'static str, var: &'static str) -> Probe {
+    Probe {
+        column,
+        port: Port { unit, var },
+    }
+}
+
+/// Signals of `srths run`'s time series (after the time column `t_s`).
+pub const RUN_PROBES: &[Probe] = &[
+    probe("a_g_m_s2", GROUND, "a_g"),
+    probe("x1_m", STRUCTURE, "x[1]"),
+    probe("x2_m", STRUCTURE, "x[2]"),
+    probe("x3_m", STRUCTURE, "x[3]"),
+    probe("x_m_m", DAMPER, "x_m"),
+    probe("u_m", CONTROLLER, "u"),
+    probe("f_N", DAMPER, "f"),
+    probe("f_measured_N", DAMPER, "f_measured"),
+    probe("voltage_V", DAMPER, "voltage"),
+];
+
+/// Column of the target displacement (first floor) among the probes.
+pub const TARGET: &str = "x1_m";
+/// Column of the measured actuator displacement.
+pub const MEASURED: &str = "x_m_m";
+/// Column of the force the damper generates (the force QoI).
+pub const FORCE: &str = "f_N";
+
+/// Signals a campaign run needs for its QoIs and tracking metrics.
+pub const CAMPAIGN_PROBES: &[Probe] = &[
+    probe(TARGET, STRUCTURE, "x[1]"),
+    probe(MEASURED, DAMPER, "x_m"),
+    probe(FORCE, DAMPER, "f"),
+];
+
+/// A campaign input (MODEL.md section 6) and the parameter it sets before initialisation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct CampaignParameter {
+    /// Column name in the results CSV (the paper's symbol).
+    pub column: &'static str,
+    /// The parameter it sets (value in SI).
+    pub port: Port,
+}
+
+const fn param(column: &'static str, unit: &'static str, var: &'static str) -> CampaignParameter {
+    CampaignParameter {
+        column,
+        port: Port { unit, var },
+    }
+}
+
+/// The six lognormal inputs in the results-CSV order: L_b (m), L_c (m), M (kg), Z (1),
+/// K_xa (N.s/m), K_wa (N).
+pub const CAMPAIGN_PARAMETERS: [CampaignParameter; 6] = [
+    param("L_b", STRUCTURE, "L_b"),
+    param("L_c", STRUCTURE, "L_c"),
+    param("M", STRUCTURE, "m"),
+    param("Z", STRUCTURE, "zeta"),
+    param("K_xa", DAMPER, "k_xa"),
+    param("K_wa", DAMPER, "k_wa"),
+];
+
+/// Nominal values of the campaign inputs (SI), the means of MODEL.md Table 1.
+pub const NOMINAL_INPUTS: [f64; 6] = [0.762, 0.635, 1000.0, 0.05, 978.0, 60.11];
+
+/// A parameter assignment handed to a back end before initialisation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParameterValue {
+    /// The parameter.
+    pub port: Port,
+    /// Its value (SI).
+    pub value: f64,
+}
+
+/// The assignments for one set of campaign inputs (in [`CAMPAIGN_PARAMETERS`] order).
+pub fn parameter_values(inputs: &[f64; 6]) -> Vec<ParameterValue> {
+    CAMPAIGN_PARAMETERS
+        .iter()
+        .zip(inputs)
+        .map(|(p, &value)| ParameterValue {
+            port: p.port,
+            value,
+        })
+        .collect()
+}
