@@ -2,7 +2,8 @@
 //! `scripts/build-fmus`): the FMU run through the importer must give bit for bit what the plain
 //! Rust `fmu_structure::Structure` gives (same code, same floating-point operations).
 
-mod common;
+mod importer_common;
+use importer_common as common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
