@@ -18,3 +18,6 @@ pub mod voltage;
 
 pub use damper::Damper;
 pub use params::DamperParams;
+
+/// The FMI 2.0 Co-Simulation model of the damper (variable table and Model impl).
+pub mod fmu;

@@ -54,7 +54,10 @@ fn main() {
         eprintln!("cannot create {}: {e}", out.display());
         std::process::exit(1);
     }
-    let results = [package::<fmu_structure::fmu::StructureFmu>(target, out)];
+    let results = [
+        package::<fmu_structure::fmu::StructureFmu>(target, out),
+        package::<fmu_damper::fmu::DamperFmu>(target, out),
+    ];
     let mut failed = false;
     for r in results {
         match r {
