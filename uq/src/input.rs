@@ -224,6 +224,49 @@ impl Distribution {
     }
 }
 
+/// Precomputed isoprobabilistic map of one marginal (see [`Distribution::to_standard`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StandardMap {
+    /// u = (ln x - lambda) / zeta
+    Log { lambda: f64, inv_zeta: f64 },
+    /// u = (x - shift) * inv_scale
+    Affine { shift: f64, inv_scale: f64 },
+}
+
+impl StandardMap {
+    /// Applies the map to a physical value.
+    #[inline]
+    pub fn apply(&self, x: f64) -> f64 {
+        match *self {
+            StandardMap::Log { lambda, inv_zeta } => (x.ln() - lambda) * inv_zeta,
+            StandardMap::Affine { shift, inv_scale } => (x - shift) * inv_scale,
+        }
+    }
+}
+
+impl Distribution {
+    /// The map to the standard space with its constants precomputed.
+    pub fn standard_map(&self) -> StandardMap {
+        match *self {
+            Distribution::Lognormal { .. } => {
+                let (lambda, zeta) = self.lognormal_parameters().expect("lognormal");
+                StandardMap::Log {
+                    lambda,
+                    inv_zeta: 1.0 / zeta,
+                }
+            }
+            Distribution::Normal { mean, std } => StandardMap::Affine {
+                shift: mean,
+                inv_scale: 1.0 / std,
+            },
+            Distribution::Uniform { lower, upper } => StandardMap::Affine {
+                shift: 0.5 * (lower + upper),
+                inv_scale: 2.0 / (upper - lower),
+            },
+        }
+    }
+}
+
 /// A named marginal (one uncertain input).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Marginal {

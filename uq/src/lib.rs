@@ -2,8 +2,17 @@
 //! distributions and Latin Hypercube designs, sparse polynomial chaos by least-angle regression,
 //! universal Kriging, Sobol' indices, kernel densities and the `srths surrogate` command.
 
+pub mod basis;
 pub mod input;
+pub mod kde;
+pub mod kriging;
+pub mod lars;
 pub mod lhs;
+pub mod pce;
+pub mod results;
+pub mod sobol_mc;
+pub mod testfns;
+pub mod validation;
 
 pub use input::{CAMPAIGN_INPUTS, CampaignInput, Distribution, Inputs, Marginal, campaign_inputs};
 pub use lhs::latin_hypercube;
