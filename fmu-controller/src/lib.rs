@@ -20,3 +20,6 @@ pub mod qp;
 pub use controller::{Controller, ControllerState};
 pub use metrics::TrackingMetrics;
 pub use params::ControllerParams;
+
+/// The FMI 2.0 Co-Simulation model of the controller (variable table and Model impl).
+pub mod fmu;

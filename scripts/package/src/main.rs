@@ -57,6 +57,7 @@ fn main() {
     let results = [
         package::<fmu_structure::fmu::StructureFmu>(target, out),
         package::<fmu_damper::fmu::DamperFmu>(target, out),
+        package::<fmu_controller::fmu::ControllerFmu>(target, out),
     ];
     let mut failed = false;
     for r in results {

@@ -1,0 +1,319 @@
+//! The tracking controller as an FMI 2.0 Co-Simulation model: its variable table (the single
+//! source of the model description) and the [`Model`] implementation. The C exports are in the
+//! thin `fmu-controller/fmu` crate.
+
+use fmu_damper::actuator::ActuatorModel;
+use serde::{Deserialize, Serialize};
+use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
+use srths_numerics::SIM_STEP;
+
+use crate::{Controller, ControllerParams};
+
+const N: ControllerParams = ControllerParams::NOMINAL;
+const POS: Range = Range::Positive;
+
+/// Control interval (s).
+pub const CONTROL_INTERVAL: Variable = Variable::parameter(
+    0,
+    "control_interval",
+    N.control_interval,
+    Some("s"),
+    POS,
+    "Control interval: a new command every interval, held in between, s (paper: 1/1024 s)",
+);
+/// Prediction horizon P.
+pub const HORIZON: Variable = Variable::integer_parameter(
+    1,
+    "P",
+    N.horizon as i32,
+    Range::Between(1.0, 200.0),
+    "Prediction horizon, number of control intervals and of future commands (paper: 10)",
+);
+/// Output weight w.
+pub const OUTPUT_WEIGHT: Variable = Variable::parameter(
+    2,
+    "output_weight",
+    N.output_weight,
+    None,
+    POS,
+    "Output weight w on the tracking error in mm, 1/mm (paper: 64.072)",
+);
+/// Move-suppression weight.
+pub const MOVE_WEIGHT: Variable = Variable::parameter(
+    3,
+    "move_weight",
+    N.move_weight,
+    None,
+    POS,
+    "Move-suppression weight on the command increments in mm, 1/mm^2 (decision: 0.1)",
+);
+/// Stroke limit (m).
+pub const STROKE_LIMIT: Variable = Variable::parameter(
+    4,
+    "stroke_limit",
+    N.stroke_limit,
+    Some("m"),
+    POS,
+    "Limit on the predicted actuator displacement |x_m|, m (paper: 250 mm)",
+);
+/// Velocity limit (m/s).
+pub const VELOCITY_LIMIT: Variable = Variable::parameter(
+    5,
+    "velocity_limit",
+    N.velocity_limit,
+    Some("m/s"),
+    POS,
+    "Limit on the predicted actuator velocity |x_m'|, m/s (paper: 100 mm/s)",
+);
+/// Extrapolation delay Td (s).
+pub const TD: Variable = Variable::parameter(
+    6,
+    "Td",
+    N.extrapolation_delay,
+    Some("s"),
+    POS,
+    "Extrapolation delay Td of the quartic reference extrapolation, a multiple of the control interval, s (decision: 3 control intervals)",
+);
+/// Command delay (s).
+pub const COMMAND_DELAY: Variable = Variable::parameter(
+    7,
+    "command_delay",
+    N.command_delay,
+    Some("s"),
+    Range::NonNegative,
+    "Delay from a control instant to the actuator applying its command, in [0, control_interval), s (decision: one 1/4096 s step of the Jacobi loop)",
+);
+/// Kalman process noise variance (m^2).
+pub const PROCESS_NOISE: Variable = Variable::parameter(
+    8,
+    "kalman.process_noise",
+    N.process_noise,
+    Some("m2"),
+    POS,
+    "Kalman filter: variance of a white disturbance on the command per control interval, m^2 (decision)",
+);
+/// Kalman measurement noise variance (m^2).
+pub const MEASUREMENT_NOISE: Variable = Variable::parameter(
+    9,
+    "kalman.measurement_noise",
+    N.measurement_noise,
+    Some("m2"),
+    POS,
+    "Kalman filter: variance of the displacement measurement, m^2 (decision)",
+);
+/// Kalman disturbance noise variance (m^2).
+pub const DISTURBANCE_NOISE: Variable = Variable::parameter(
+    10,
+    "kalman.disturbance_noise",
+    N.disturbance_noise,
+    Some("m2"),
+    POS,
+    "Kalman filter: variance of the per-interval increment of the output disturbance, m^2 (decision)",
+);
+/// Actuator model numerator gain b0 (1/s^2).
+pub const B0: Variable = Variable::parameter(
+    11,
+    "actuator.b0",
+    N.actuator.b0,
+    Some("1/s2"),
+    POS,
+    "Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU's actuator)",
+);
+/// Actuator model a1 (1/s).
+pub const A1: Variable = Variable::parameter(
+    12,
+    "actuator.a1",
+    N.actuator.a1,
+    Some("1/s"),
+    POS,
+    "Prediction model G(s): a1, 1/s",
+);
+/// Actuator model a0 (1/s^2).
+pub const A0: Variable = Variable::parameter(
+    13,
+    "actuator.a0",
+    N.actuator.a0,
+    Some("1/s2"),
+    POS,
+    "Prediction model G(s): a0, 1/s^2",
+);
+/// Target displacement (m).
+pub const X_REF: Variable = Variable::input(
+    14,
+    "x_ref",
+    0.0,
+    Some("m"),
+    "Target displacement (the structure's first floor), m",
+);
+/// Measured actuator displacement (m).
+pub const X_MEAS: Variable = Variable::input(
+    15,
+    "x_meas",
+    0.0,
+    Some("m"),
+    "Measured actuator displacement, m",
+);
+/// Actuator command (m).
+pub const U: Variable = Variable::output(
+    16,
+    "u",
+    Some("m"),
+    &[],
+    "Actuator command, m, held between control instants",
+);
+/// Extrapolated reference (m).
+pub const R_HAT: Variable = Variable::output(
+    17,
+    "r_hat",
+    Some("m"),
+    &[],
+    "Extrapolated reference used by the last control update, m",
+);
+/// Estimated actuator displacement (m).
+pub const X_HAT: Variable = Variable::output(
+    18,
+    "x_hat",
+    Some("m"),
+    &[],
+    "Kalman estimate of the actuator displacement, m",
+);
+/// Solver failures so far.
+pub const SOLVER_FAILURES: Variable = Variable::integer_output(
+    19,
+    "solver_failures",
+    "Number of control updates where clarabel did not report Solved (a safe command was applied and a warning logged)",
+);
+/// Whether a constraint was active at the last update.
+pub const CONSTRAINT_ACTIVE: Variable = Variable::boolean_output(
+    20,
+    "constraint_active",
+    "The last control update had an active stroke or velocity constraint (solved by clarabel)",
+);
+/// Control updates solved by clarabel so far.
+pub const CLARABEL_SOLVES: Variable = Variable::integer_output(
+    21,
+    "clarabel_solves",
+    "Number of control updates that needed clarabel (the rest used the unconstrained closed form)",
+);
+
+/// The controller FMU model.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ControllerFmu {
+    /// The MPC tracking controller.
+    pub controller: Controller,
+}
+
+fn saturating_i32(n: u64) -> i32 {
+    n.min(i32::MAX as u64) as i32
+}
+
+impl Model for ControllerFmu {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "srths.Controller",
+        model_identifier: "srths_controller",
+        description: "Tracking controller of srths: model predictive control (clarabel QP) with a Kalman filter and quartic reference extrapolation",
+        version: env!("CARGO_PKG_VERSION"),
+        documentation: include_str!("../doc/index.html"),
+        default_step: SIM_STEP,
+    };
+
+    const VARIABLES: &'static [Variable] = &[
+        CONTROL_INTERVAL,
+        HORIZON,
+        OUTPUT_WEIGHT,
+        MOVE_WEIGHT,
+        STROKE_LIMIT,
+        VELOCITY_LIMIT,
+        TD,
+        COMMAND_DELAY,
+        PROCESS_NOISE,
+        MEASUREMENT_NOISE,
+        DISTURBANCE_NOISE,
+        B0,
+        A1,
+        A0,
+        X_REF,
+        X_MEAS,
+        U,
+        R_HAT,
+        X_HAT,
+        SOLVER_FAILURES,
+        CONSTRAINT_ACTIVE,
+        CLARABEL_SOLVES,
+    ];
+
+    fn initialize(values: &Values, _msg: &mut Messages) -> Result<Self, String> {
+        let r = |v: &Variable| values.real(v);
+        let p = ControllerParams {
+            control_interval: r(&CONTROL_INTERVAL),
+            horizon: values.integer(&HORIZON) as usize,
+            output_weight: r(&OUTPUT_WEIGHT),
+            move_weight: r(&MOVE_WEIGHT),
+            stroke_limit: r(&STROKE_LIMIT),
+            velocity_limit: r(&VELOCITY_LIMIT),
+            extrapolation_delay: r(&TD),
+            command_delay: r(&COMMAND_DELAY),
+            process_noise: r(&PROCESS_NOISE),
+            measurement_noise: r(&MEASUREMENT_NOISE),
+            disturbance_noise: r(&DISTURBANCE_NOISE),
+            actuator: ActuatorModel {
+                b0: r(&B0),
+                a1: r(&A1),
+                a0: r(&A0),
+            },
+        };
+        Ok(ControllerFmu {
+            controller: Controller::new(&p)?,
+        })
+    }
+
+    fn calculate(&self, values: &mut Values) {
+        let c = &self.controller;
+        values.set_real(&U, c.command());
+        values.set_real(&R_HAT, c.extrapolated_reference());
+        values.set_real(&X_HAT, c.estimated_displacement());
+        values.set_integer(&SOLVER_FAILURES, saturating_i32(c.solver_failures()));
+        values.set_boolean(&CONSTRAINT_ACTIVE, c.constraint_active());
+        values.set_integer(&CLARABEL_SOLVES, saturating_i32(c.clarabel_solves()));
+    }
+
+    fn do_step(
+        &mut self,
+        values: &Values,
+        _t: f64,
+        h: f64,
+        msg: &mut Messages,
+    ) -> Result<(), String> {
+        let result = self
+            .controller
+            .step(values.real(&X_REF), values.real(&X_MEAS), h);
+        for w in self.controller.take_warnings() {
+            msg.warning(w);
+        }
+        result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn model_description_is_current() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../modelDescription/srths_controller/modelDescription.xml");
+        srths_fmi::description::assert_committed_description::<ControllerFmu>(&path);
+    }
+
+    #[test]
+    fn variable_table_obeys_fmi_rules() {
+        srths_fmi::variable::check_table(ControllerFmu::VARIABLES).unwrap();
+    }
+
+    #[test]
+    fn start_values_are_the_nominal_parameters() {
+        let values = Values::start(ControllerFmu::VARIABLES);
+        let built = ControllerFmu::initialize(&values, &mut Messages::default()).unwrap();
+        assert_eq!(built.controller.params(), &ControllerParams::NOMINAL);
+    }
+}
