@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 
 use crate::model::{Messages, Model};
 use crate::values::{Value, Values};
-use crate::variable::{Kind, Variable, check_table};
+use crate::variable::{Variable, check_table};
 
 /// FMI 2.0 status codes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -457,7 +457,7 @@ impl<M: Model> Instance<M> {
             )));
         }
         let initialized = self.s.phase == StepComplete;
-        let mut checked = Vec::with_capacity(vrs.len());
+        // Two passes, so that a rejected call writes nothing and the hot path never allocates.
         for (&vr, &x) in vrs.iter().zip(xs) {
             let v = self.variable(vr, type_name, function)?;
             if !v.settable(initialized) {
@@ -469,11 +469,12 @@ impl<M: Model> Instance<M> {
                     self.s.phase.name()
                 )));
             }
+            check(v, x).map_err(|e| FmiError::error(format!("{function}: '{}': {e}", v.name)))?;
+        }
+        for (&vr, &x) in vrs.iter().zip(xs) {
+            let v = &M::VARIABLES[vr as usize];
             let value = check(v, x)
                 .map_err(|e| FmiError::error(format!("{function}: '{}': {e}", v.name)))?;
-            checked.push((vr, value));
-        }
-        for (vr, value) in checked {
             *self.s.values.get_mut(vr).expect("checked above") = value;
         }
         if self.s.phase == Initialization {
@@ -662,15 +663,5 @@ impl<M: Model> Instance<M> {
                 .message
                 .replace("fmi2SetFMUstate", "fmi2DeSerializeFMUstate"),
         })
-    }
-}
-
-/// The typed start value of a variable, for documentation and tests.
-pub fn start_value(v: &Variable) -> Option<Value> {
-    match v.kind {
-        Kind::Real(s) => s.map(Value::Real),
-        Kind::Integer(s) => s.map(Value::Integer),
-        Kind::Boolean(s) => s.map(Value::Boolean),
-        Kind::String(s) => s.map(|s| Value::String(s.to_owned())),
     }
 }
