@@ -397,3 +397,40 @@ fn a_missing_binary_a_wrong_guid_and_broken_archives_are_clear_errors() {
         .to_string();
     assert!(text.contains("absent.fmu: cannot open"), "{text}");
 }
+
+#[test]
+fn optional_functions_are_called_and_their_statuses_reported() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let u = fmu.real_ref("u").unwrap();
+    let mut instance = initialized(&fmu, "optional");
+    // This FMU refuses input derivatives and has no fmi2DoStepStatus: both are errors that say so.
+    let text = instance
+        .set_real_input_derivatives(&[u], &[1], &[0.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        text.starts_with("instance \"optional\": fmi2SetRealInputDerivatives returned fmi2Error"),
+        "{text}"
+    );
+    let text = instance
+        .get_status(StatusKind::DoStepStatus)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        text.contains("fmi2GetStatus returned fmi2Discard"),
+        "{text}"
+    );
+    let text = instance
+        .get_real_output_derivatives(&[u], &[1, 2], &mut [0.0])
+        .unwrap_err()
+        .to_string();
+    assert!(text.contains("1 value references but 2 values"), "{text}");
+    instance.do_step(0.0, 0.5).unwrap();
+    assert_eq!(
+        instance
+            .get_real_status(StatusKind::LastSuccessfulTime)
+            .unwrap(),
+        0.5
+    );
+}

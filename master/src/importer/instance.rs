@@ -285,25 +285,40 @@ impl Instance {
         self.component_call("fmi2Reset", |f| f.reset)
     }
 
+    /// One array call `f(component, references, n, values)` with the length check and the
+    /// status policy; no allocation on success.
+    #[inline]
+    fn transfer<P>(
+        &mut self,
+        function: &'static str,
+        f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
+        references: &[ValueReference],
+        values_len: usize,
+        values: P,
+    ) -> Result<(), ImportError> {
+        self.check_lengths(function, references.len(), values_len)?;
+        let mark = self.begin(function)?;
+        // SAFETY: component is live; `values` points to `values_len` == references.len()
+        // elements of the type the standard fixes for `f`.
+        let raw = unsafe {
+            f(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                values,
+            )
+        };
+        self.finish(function, raw, mark)
+    }
+
     /// fmi2SetReal; values in the variables' units. Does not allocate on success.
     pub fn set_real(
         &mut self,
         references: &[ValueReference],
         values: &[f64],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetReal";
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; both arrays hold references.len() elements.
-        let raw = unsafe {
-            (self.functions().set_real)(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                values.as_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().set_real;
+        self.transfer("fmi2SetReal", f, references, values.len(), values.as_ptr())
     }
 
     /// fmi2GetReal into `values`. Does not allocate on success.
@@ -312,19 +327,14 @@ impl Instance {
         references: &[ValueReference],
         values: &mut [f64],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2GetReal";
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; both arrays hold references.len() elements.
-        let raw = unsafe {
-            (self.functions().get_real)(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().get_real;
+        self.transfer(
+            "fmi2GetReal",
+            f,
+            references,
+            values.len(),
+            values.as_mut_ptr(),
+        )
     }
 
     /// fmi2SetInteger (also for Enumeration variables).
@@ -333,19 +343,14 @@ impl Instance {
         references: &[ValueReference],
         values: &[i32],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetInteger";
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; fmi2Integer is int (i32); both arrays have the same length.
-        let raw = unsafe {
-            (self.functions().set_integer)(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                values.as_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().set_integer;
+        self.transfer(
+            "fmi2SetInteger",
+            f,
+            references,
+            values.len(),
+            values.as_ptr(),
+        )
     }
 
     /// fmi2GetInteger into `values`.
@@ -354,19 +359,14 @@ impl Instance {
         references: &[ValueReference],
         values: &mut [i32],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2GetInteger";
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: as in set_integer.
-        let raw = unsafe {
-            (self.functions().get_integer)(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().get_integer;
+        self.transfer(
+            "fmi2GetInteger",
+            f,
+            references,
+            values.len(),
+            values.as_mut_ptr(),
+        )
     }
 
     /// fmi2SetBoolean.
@@ -377,6 +377,7 @@ impl Instance {
     ) -> Result<(), ImportError> {
         const FUNCTION: &str = "fmi2SetBoolean";
         self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let f = self.functions().set_boolean;
         let mut buffer = [ffi::FMI2_FALSE; BOOLEAN_CHUNK];
         for (refs, vals) in references
             .chunks(BOOLEAN_CHUNK)
@@ -385,17 +386,7 @@ impl Instance {
             for (slot, &value) in buffer.iter_mut().zip(vals) {
                 *slot = fmi2_boolean(value);
             }
-            let mark = self.begin(FUNCTION)?;
-            // SAFETY: component is live; buffer holds at least refs.len() values.
-            let raw = unsafe {
-                (self.functions().set_boolean)(
-                    self.component,
-                    refs.as_ptr(),
-                    refs.len(),
-                    buffer.as_ptr(),
-                )
-            };
-            self.finish(FUNCTION, raw, mark)?;
+            self.transfer(FUNCTION, f, refs, vals.len(), buffer.as_ptr())?;
         }
         Ok(())
     }
@@ -408,22 +399,13 @@ impl Instance {
     ) -> Result<(), ImportError> {
         const FUNCTION: &str = "fmi2GetBoolean";
         self.check_lengths(FUNCTION, references.len(), values.len())?;
+        let f = self.functions().get_boolean;
         let mut buffer = [ffi::FMI2_FALSE; BOOLEAN_CHUNK];
         for (refs, vals) in references
             .chunks(BOOLEAN_CHUNK)
             .zip(values.chunks_mut(BOOLEAN_CHUNK))
         {
-            let mark = self.begin(FUNCTION)?;
-            // SAFETY: component is live; buffer has room for refs.len() values.
-            let raw = unsafe {
-                (self.functions().get_boolean)(
-                    self.component,
-                    refs.as_ptr(),
-                    refs.len(),
-                    buffer.as_mut_ptr(),
-                )
-            };
-            self.finish(FUNCTION, raw, mark)?;
+            self.transfer(FUNCTION, f, refs, vals.len(), buffer.as_mut_ptr())?;
             for (value, &slot) in vals.iter_mut().zip(&buffer) {
                 *value = slot != ffi::FMI2_FALSE;
             }
@@ -438,7 +420,6 @@ impl Instance {
         values: &[&str],
     ) -> Result<(), ImportError> {
         const FUNCTION: &str = "fmi2SetString";
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
         let owned = values
             .iter()
             .map(|v| CString::new(*v))
@@ -449,17 +430,8 @@ impl Instance {
                 message: "a value contains a NUL byte".to_owned(),
             })?;
         let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; pointers are valid C strings for the call.
-        let raw = unsafe {
-            (self.functions().set_string)(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                pointers.as_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().set_string;
+        self.transfer(FUNCTION, f, references, pointers.len(), pointers.as_ptr())
     }
 
     /// fmi2GetString, copied (the FMU's buffers are only valid until its next call).
@@ -467,19 +439,15 @@ impl Instance {
         &mut self,
         references: &[ValueReference],
     ) -> Result<Vec<String>, ImportError> {
-        const FUNCTION: &str = "fmi2GetString";
         let mut pointers: Vec<ffi::Fmi2String> = vec![std::ptr::null(); references.len()];
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; pointers has room for references.len() values.
-        let raw = unsafe {
-            (self.functions().get_string)(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                pointers.as_mut_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)?;
+        let f = self.functions().get_string;
+        self.transfer(
+            "fmi2GetString",
+            f,
+            references,
+            pointers.len(),
+            pointers.as_mut_ptr(),
+        )?;
         // SAFETY: after fmi2OK each pointer is a valid C string (or null) until the next call.
         Ok(pointers.iter().map(|&p| unsafe { c_text(p) }).collect())
     }
@@ -517,64 +485,57 @@ impl Instance {
         self.finish(FUNCTION, raw, mark)
     }
 
+    /// One status query `f(component, kind, &mut value)` of an optional function.
+    fn status_query<T>(
+        &mut self,
+        function: &'static str,
+        f: Option<unsafe extern "C" fn(ffi::Fmi2Component, c_int, *mut T) -> c_int>,
+        kind: StatusKind,
+        mut value: T,
+    ) -> Result<T, ImportError> {
+        let f = self.shared.library.require(f, function)?;
+        let mark = self.begin(function)?;
+        // SAFETY: component is live; value is a valid out pointer of the standard's type.
+        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
+        self.finish(function, raw, mark)?;
+        Ok(value)
+    }
+
     /// fmi2GetStatus.
     pub fn get_status(&mut self, kind: StatusKind) -> Result<Status, ImportError> {
-        const FUNCTION: &str = "fmi2GetStatus";
-        let f = self.state_function(|f| f.get_status, FUNCTION)?;
-        let mut value: ffi::Fmi2StatusRaw = 0;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; value is a valid out pointer.
-        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
-        self.finish(FUNCTION, raw, mark)?;
-        Ok(Status::from_raw(value))
+        let f = self.functions().get_status;
+        Ok(Status::from_raw(self.status_query(
+            "fmi2GetStatus",
+            f,
+            kind,
+            0,
+        )?))
     }
 
     /// fmi2GetRealStatus; `StatusKind::LastSuccessfulTime` gives the time (s) a failed
     /// fmi2DoStep reached.
     pub fn get_real_status(&mut self, kind: StatusKind) -> Result<f64, ImportError> {
-        const FUNCTION: &str = "fmi2GetRealStatus";
-        let f = self.state_function(|f| f.get_real_status, FUNCTION)?;
-        let mut value = f64::NAN;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; value is a valid out pointer.
-        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
-        self.finish(FUNCTION, raw, mark)?;
-        Ok(value)
+        let f = self.functions().get_real_status;
+        self.status_query("fmi2GetRealStatus", f, kind, f64::NAN)
     }
 
     /// fmi2GetIntegerStatus.
     pub fn get_integer_status(&mut self, kind: StatusKind) -> Result<i32, ImportError> {
-        const FUNCTION: &str = "fmi2GetIntegerStatus";
-        let f = self.state_function(|f| f.get_integer_status, FUNCTION)?;
-        let mut value: c_int = 0;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; value is a valid out pointer.
-        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
-        self.finish(FUNCTION, raw, mark)?;
-        Ok(value)
+        let f = self.functions().get_integer_status;
+        self.status_query("fmi2GetIntegerStatus", f, kind, 0)
     }
 
     /// fmi2GetBooleanStatus; `StatusKind::Terminated` tells whether the slave wants to stop.
     pub fn get_boolean_status(&mut self, kind: StatusKind) -> Result<bool, ImportError> {
-        const FUNCTION: &str = "fmi2GetBooleanStatus";
-        let f = self.state_function(|f| f.get_boolean_status, FUNCTION)?;
-        let mut value: ffi::Fmi2Boolean = ffi::FMI2_FALSE;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; value is a valid out pointer.
-        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
-        self.finish(FUNCTION, raw, mark)?;
+        let f = self.functions().get_boolean_status;
+        let value = self.status_query("fmi2GetBooleanStatus", f, kind, ffi::FMI2_FALSE)?;
         Ok(value != ffi::FMI2_FALSE)
     }
 
     /// fmi2GetStringStatus (`StatusKind::PendingStatus`: what an asynchronous step is doing).
     pub fn get_string_status(&mut self, kind: StatusKind) -> Result<String, ImportError> {
-        const FUNCTION: &str = "fmi2GetStringStatus";
-        let f = self.state_function(|f| f.get_string_status, FUNCTION)?;
-        let mut value: ffi::Fmi2String = std::ptr::null();
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; value is a valid out pointer.
-        let raw = unsafe { f(self.component, kind as c_int, &mut value) };
-        self.finish(FUNCTION, raw, mark)?;
+        let f = self.functions().get_string_status;
+        let value = self.status_query("fmi2GetStringStatus", f, kind, std::ptr::null())?;
         // SAFETY: after fmi2OK, value is null or a valid C string until the next call.
         Ok(unsafe { c_text(value) })
     }
@@ -607,6 +568,41 @@ impl Instance {
         self.finish(FUNCTION, raw, mark)
     }
 
+    /// One derivative call `f(component, references, n, orders, values)` of an optional
+    /// function, with the length checks and the status policy.
+    fn derivative_transfer<P>(
+        &mut self,
+        function: &'static str,
+        f: Option<
+            unsafe extern "C" fn(
+                ffi::Fmi2Component,
+                *const ValueReference,
+                usize,
+                *const c_int,
+                P,
+            ) -> c_int,
+        >,
+        (references, orders): (&[ValueReference], &[i32]),
+        values_len: usize,
+        values: P,
+    ) -> Result<(), ImportError> {
+        self.check_lengths(function, references.len(), orders.len())?;
+        self.check_lengths(function, references.len(), values_len)?;
+        let f = self.shared.library.require(f, function)?;
+        let mark = self.begin(function)?;
+        // SAFETY: component is live; the three arrays have references.len() elements.
+        let raw = unsafe {
+            f(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                orders.as_ptr(),
+                values,
+            )
+        };
+        self.finish(function, raw, mark)
+    }
+
     /// fmi2SetRealInputDerivatives: the `orders[i]`-th time derivative of input `references[i]`.
     pub fn set_real_input_derivatives(
         &mut self,
@@ -614,22 +610,15 @@ impl Instance {
         orders: &[i32],
         values: &[f64],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetRealInputDerivatives";
-        self.check_lengths(FUNCTION, references.len(), orders.len())?;
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
-        let f = self.state_function(|f| f.set_real_input_derivatives, FUNCTION)?;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; the three arrays have the same length.
-        let raw = unsafe {
-            f(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                orders.as_ptr(),
-                values.as_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().set_real_input_derivatives;
+        let arrays = (references, orders);
+        self.derivative_transfer(
+            "fmi2SetRealInputDerivatives",
+            f,
+            arrays,
+            values.len(),
+            values.as_ptr(),
+        )
     }
 
     /// fmi2GetRealOutputDerivatives: the `orders[i]`-th time derivative of output `references[i]`.
@@ -639,22 +628,16 @@ impl Instance {
         orders: &[i32],
         values: &mut [f64],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2GetRealOutputDerivatives";
-        self.check_lengths(FUNCTION, references.len(), orders.len())?;
-        self.check_lengths(FUNCTION, references.len(), values.len())?;
-        let f = self.state_function(|f| f.get_real_output_derivatives, FUNCTION)?;
-        let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live; the three arrays have the same length.
-        let raw = unsafe {
-            f(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                orders.as_ptr(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.finish(FUNCTION, raw, mark)
+        let f = self.functions().get_real_output_derivatives;
+        let arrays = (references, orders);
+        let len = values.len();
+        self.derivative_transfer(
+            "fmi2GetRealOutputDerivatives",
+            f,
+            arrays,
+            len,
+            values.as_mut_ptr(),
+        )
     }
 
     /// An optional FMI function, or an error naming its missing symbol.

@@ -6,11 +6,12 @@
 //! Rust sink the C shim calls with the formatted text.
 
 use std::collections::VecDeque;
-use std::ffi::{CStr, c_char, c_int, c_void};
+use std::ffi::{c_char, c_int, c_void};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::error::{LoggedMessages, Status};
+use super::library::c_text;
 
 /// How many recent messages an instance keeps for error reports.
 const RECENT_CAPACITY: usize = 16;
@@ -89,21 +90,6 @@ fn level(status: Status) -> log::Level {
     }
 }
 
-/// Copies a possibly null C string.
-///
-/// # Safety
-/// `text` is null or a valid NUL-terminated string.
-unsafe fn text_or_empty(text: *const c_char) -> String {
-    if text.is_null() {
-        String::new()
-    } else {
-        // SAFETY: guaranteed by the caller.
-        unsafe { CStr::from_ptr(text) }
-            .to_string_lossy()
-            .into_owned()
-    }
-}
-
 /// Called by `srths_fmi2_logger` (C) with the already formatted message.
 extern "C" fn log_sink(
     env: *mut c_void,
@@ -120,9 +106,9 @@ extern "C" fn log_sink(
         let (env, reported_name, category, message) = unsafe {
             (
                 &*(env as *const InstanceEnv),
-                text_or_empty(instance_name),
-                text_or_empty(category),
-                text_or_empty(message),
+                c_text(instance_name),
+                c_text(category),
+                c_text(message),
             )
         };
         let status = Status::from_raw(status);
