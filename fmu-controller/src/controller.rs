@@ -32,8 +32,8 @@
 //!
 //! `Controller` serialises as its parameters plus its dynamic state (`ControllerState`); the design
 //! (discretised model, Kalman gain, QP matrices) is rebuilt from the parameters on deserialisation
-//! with the same code, so it is bit-identical, and the clarabel solver is rebuilt on first use
-//! (its results depend on the problem data only, see [`crate::qp`]). A restored controller gives
+//! with the same code, so it is bit-identical; no clarabel object is kept between control updates
+//! (one is set up per constrained solve, see [`crate::qp`]). A restored controller gives
 //! bit-identical commands with a binary format such as postcard (formats that print floats must
 //! round-trip them exactly, e.g. serde_json with its `float_roundtrip` feature).
 
@@ -42,7 +42,7 @@ use crate::extrapolation::ReferenceHistory;
 use crate::kalman::KalmanDesign;
 use crate::mpc::MpcDesign;
 use crate::params::ControllerParams;
-use crate::qp::{ClarabelSolution, LazyClarabel};
+use crate::qp::ClarabelSolution;
 use clarabel::solver::SolverStatus;
 use nalgebra::{DVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
@@ -176,7 +176,6 @@ pub struct Controller {
     params: ControllerParams,
     design: Design,
     state: ControllerState,
-    solver: LazyClarabel,
 }
 
 /// The serialised form: parameters and dynamic state.
@@ -224,7 +223,6 @@ impl Controller {
             params: *params,
             design,
             state,
-            solver: LazyClarabel::default(),
         })
     }
 
@@ -295,7 +293,7 @@ impl Controller {
             st.clarabel_solves += 1;
             st.constraint_active = true;
             let t = self.state.next_instant as f64 * self.params.control_interval;
-            match mpc.qp().solve_clarabel(&mut self.solver, &q, &b) {
+            match mpc.qp().solve_clarabel(&q, &b) {
                 Ok(s) if s.is_usable() => {
                     if s.status == SolverStatus::AlmostSolved {
                         self.state.almost_solved += 1;

@@ -12,13 +12,17 @@
 //! Clarabel settings (documented choice): verbose off; default tolerances (tol_gap_abs =
 //! tol_gap_rel = tol_feas = 1e-8; the reduced-accuracy "AlmostSolved" tolerances 5e-5 gap / 1e-4
 //! feasibility); max_iter = 100; no time limit (a wall-clock limit would make results depend on
-//! machine load); presolve off and structural zeros kept, so that q and b can be updated in place.
+//! machine load); equilibration and iterative refinement off: the tracking QP is already well
+//! scaled in mm (Hessian eigenvalues 0.08 to 16), and on 300 seeded random instances of it both
+//! off halve the interior-point iterations (12.8 -> 6.7 on average) and the time (490 -> 200 us
+//! here), all still `Solved`; the KKT tests (tests/qp_kkt.rs) check the accuracy at 1e-6.
 //!
-//! Determinism: the clarabel solver is built from the fixed H and A with canonical vectors q = 0,
-//! b = 1 (equilibration depends on H, A and the norm of q at build time), then q and b are written
-//! in place before each solve. Each clarabel solve starts from its own default initial point, so
-//! its result depends only on (H, A, q, b): a solver rebuilt after a state restore gives
-//! bit-identical solutions. The solver object is not serialisable and lives in [`LazyClarabel`].
+//! A clarabel solver is set up afresh for every solve from the stored sparse H and A and the
+//! current q and b. Updating q in place in one long-lived solver is not an option: clarabel scales
+//! the cost by the size of q at setup, and with a q set up at one magnitude and solved at another
+//! (|q| spans 1e-3 to 1e6 here) it misreports feasible problems as dual infeasible. Setting up per
+//! solve also makes every result a function of (H, A, q, b) alone, so a controller restored from a
+//! saved state gives bit-identical solutions, and no solver object lives in the controller state.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -36,6 +40,11 @@ pub struct DenseQp {
     hessian: DMatrix<f64>,
     constraints: DMatrix<f64>,
     cholesky: Cholesky<f64, nalgebra::Dyn>,
+    /// Upper triangle of H for clarabel.
+    hessian_csc: CscMatrix<f64>,
+    /// A for clarabel, without its exact zeros.
+    constraints_csc: CscMatrix<f64>,
+    settings: DefaultSettings<f64>,
 }
 
 /// How a solution was obtained.
@@ -71,24 +80,6 @@ impl ClarabelSolution {
     }
 }
 
-/// The clarabel solver of a [`DenseQp`], built on first use. Cloning gives an empty slot (the
-/// clone builds its own solver when it needs one); results do not depend on it (see module docs).
-#[derive(Default)]
-pub struct LazyClarabel(Option<DefaultSolver<f64>>);
-
-impl Clone for LazyClarabel {
-    fn clone(&self) -> Self {
-        LazyClarabel(None)
-    }
-}
-
-impl std::fmt::Debug for LazyClarabel {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let state = if self.0.is_some() { "built" } else { "empty" };
-        write!(f, "LazyClarabel({state})")
-    }
-}
-
 impl DenseQp {
     /// A QP with the given Hessian (must be symmetric positive definite) and constraint matrix.
     pub fn new(hessian: DMatrix<f64>, constraints: DMatrix<f64>) -> Result<Self, String> {
@@ -115,10 +106,43 @@ impl DenseQp {
         }
         let cholesky = Cholesky::new(hessian.clone())
             .ok_or_else(|| "QP: Hessian not positive definite".to_string())?;
+        let m = constraints.nrows();
+        // Upper triangle of H, column by column (dense).
+        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+        for j in 0..n {
+            for i in 0..=j {
+                rowval.push(i);
+                nzval.push(hessian[(i, j)]);
+            }
+            colptr.push(rowval.len());
+        }
+        let hessian_csc = CscMatrix::new(n, n, colptr, rowval, nzval);
+        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+        for j in 0..n {
+            for i in 0..m {
+                let v = constraints[(i, j)];
+                if v != 0.0 {
+                    rowval.push(i);
+                    nzval.push(v);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let constraints_csc = CscMatrix::new(m, n, colptr, rowval, nzval);
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(CLARABEL_MAX_ITER)
+            .equilibrate_enable(false)
+            .iterative_refinement_enable(false)
+            .build()
+            .map_err(|e| format!("clarabel settings: {e}"))?;
         Ok(DenseQp {
             hessian,
             constraints,
             cholesky,
+            hessian_csc,
+            constraints_csc,
+            settings,
         })
     }
 
@@ -155,70 +179,24 @@ impl DenseQp {
             .all(|(ax, bi)| ax <= bi)
     }
 
-    fn build_solver(&self) -> Result<DefaultSolver<f64>, String> {
-        let n = self.variables();
-        let m = self.constraint_count();
-        // Upper triangle of H, column by column (dense, explicit zeros kept).
-        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
-        for j in 0..n {
-            for i in 0..=j {
-                rowval.push(i);
-                nzval.push(self.hessian[(i, j)]);
-            }
-            colptr.push(rowval.len());
-        }
-        let p = CscMatrix::new(n, n, colptr, rowval, nzval);
-        // A without its exact zeros (A never changes).
-        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
-        for j in 0..n {
-            for i in 0..m {
-                let v = self.constraints[(i, j)];
-                if v != 0.0 {
-                    rowval.push(i);
-                    nzval.push(v);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        let a = CscMatrix::new(m, n, colptr, rowval, nzval);
-        let settings: DefaultSettings<f64> = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(CLARABEL_MAX_ITER)
-            .presolve_enable(false)
-            .input_sparse_dropzeros(false)
-            .build()
-            .map_err(|e| format!("clarabel settings: {e}"))?;
-        DefaultSolver::new(
-            &p,
-            &vec![0.0; n],
-            &a,
-            &vec![1.0; m],
-            &[NonnegativeConeT(m)],
-            settings,
-        )
-        .map_err(|e| format!("clarabel setup: {e}"))
-    }
-
-    /// Solves with clarabel (never the fast path); `slot` holds the solver between calls.
+    /// Solves with clarabel (never the fast path), set up afresh for this q and b.
     pub fn solve_clarabel(
         &self,
-        slot: &mut LazyClarabel,
         q: &DVector<f64>,
         b: &DVector<f64>,
     ) -> Result<ClarabelSolution, String> {
         if q.len() != self.variables() || b.len() != self.constraint_count() {
             return Err("QP: q or b has the wrong length".into());
         }
-        if slot.0.is_none() {
-            slot.0 = Some(self.build_solver()?);
-        }
-        let solver = slot.0.as_mut().expect("solver built above");
-        solver
-            .update_q(&q.as_slice().to_vec())
-            .map_err(|e| format!("clarabel update of q: {e}"))?;
-        solver
-            .update_b(&b.as_slice().to_vec())
-            .map_err(|e| format!("clarabel update of b: {e}"))?;
+        let mut solver = DefaultSolver::new(
+            &self.hessian_csc,
+            q.as_slice(),
+            &self.constraints_csc,
+            b.as_slice(),
+            &[NonnegativeConeT(self.constraint_count())],
+            self.settings.clone(),
+        )
+        .map_err(|e| format!("clarabel setup: {e}"))?;
         solver.solve();
         let s = &solver.solution;
         Ok(ClarabelSolution {
@@ -260,8 +238,7 @@ mod tests {
         let x_free = qp.unconstrained_minimiser(&q);
         assert_eq!(x_free[0], 2.0);
         assert!(!qp.satisfies_constraints(&x_free, &b));
-        let mut slot = LazyClarabel::default();
-        let s = qp.solve_clarabel(&mut slot, &q, &b).unwrap();
+        let s = qp.solve_clarabel(&q, &b).unwrap();
         assert_eq!(s.status, SolverStatus::Solved);
         assert!((s.x[0] - 1.0).abs() < 1e-7 && (s.z[0] - 1.0).abs() < 1e-6);
     }

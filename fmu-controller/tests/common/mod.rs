@@ -89,3 +89,18 @@ pub fn ground_acceleration(intensity: f64, seconds: f64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// First-floor displacement (m) of the bare nominal structure (ideal coupling, f = 0) under El
+/// Centro S00E at 40 %, one sample per 4096 Hz step over `seconds`.
+pub fn elcentro_target(seconds: f64) -> Vec<f64> {
+    use fmu_structure::{Structure, StructureParams};
+    let mut structure = Structure::new(&StructureParams::NOMINAL).expect("nominal structure");
+    ground_acceleration(0.4, seconds)
+        .iter()
+        .map(|&a_g| {
+            let x1 = structure.displacements()[0];
+            structure.step(a_g, 0.0, H);
+            x1
+        })
+        .collect()
+}

@@ -1,0 +1,62 @@
+//! A target faster than the actuator's 100 mm/s limit (50 mm, 2 Hz sine: 628 mm/s peak) saturates
+//! gracefully: every QP stays feasible and solved, and the predicted velocity respects the limit.
+
+mod common;
+
+use common::{closed_loop, sine};
+use fmu_controller::{Controller, ControllerParams};
+use fmu_damper::actuator::{Actuator, ActuatorModel};
+
+#[test]
+fn fast_target_saturates_gracefully() {
+    let params = ControllerParams::NOMINAL;
+    let mut controller = Controller::new(&params).unwrap();
+    let mut actuator = Actuator::new(ActuatorModel::PAPER);
+    // A quarter second = 256 control updates, through the first turn at 0.125 s (nearly every
+    // update is a clarabel solve, and debug-mode clarabel is slow, so keep it at that).
+    let target = sine(0.05, 2.0, 1024);
+    let limit = params.velocity_limit;
+    let stroke = params.stroke_limit;
+    let (mut worst_velocity, mut worst_stroke, mut constrained_updates) = (0.0f64, 0.0f64, 0);
+    let mut updates = 0;
+    let record = closed_loop(&mut controller, &mut actuator, &target, |_, c| {
+        if c.control_updates() > updates {
+            updates = c.control_updates();
+            if c.constraint_active() {
+                constrained_updates += 1;
+            }
+            for v in c.predicted_velocities() {
+                worst_velocity = worst_velocity.max(v.abs());
+            }
+            for y in c.predicted_displacements() {
+                worst_stroke = worst_stroke.max(y.abs());
+            }
+        }
+    });
+    let plant_velocity = record.velocity.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    println!(
+        "50 mm 2 Hz: {constrained_updates} of {updates} updates constrained (clarabel {}), \
+         max predicted |v| {worst_velocity:.9} m/s, max plant |v| {plant_velocity:.6} m/s, \
+         max predicted |x| {worst_stroke:.6} m, failures {}, almost solved {}",
+        controller.clarabel_solves(),
+        controller.solver_failures(),
+        controller.almost_solved()
+    );
+    assert_eq!(controller.solver_failures(), 0);
+    assert_eq!(controller.almost_solved(), 0);
+    assert!(controller.take_warnings().is_empty());
+    // Most of the run rides the velocity limit.
+    assert!(
+        constrained_updates > updates / 2,
+        "{constrained_updates} of {updates}"
+    );
+    // The limit holds on the prediction to solver tolerance (1e-8 relative feasibility).
+    assert!(
+        worst_velocity <= limit * (1.0 + 1e-6),
+        "predicted |v| {worst_velocity}"
+    );
+    assert!(worst_stroke <= stroke);
+    // The actuator's own velocity is only sampled at the control instants by the prediction; between
+    // them it overshoots the limit (reported above), but stays bounded.
+    assert!(plant_velocity < 2.0 * limit, "plant |v| {plant_velocity}");
+}
