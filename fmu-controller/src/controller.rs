@@ -450,6 +450,29 @@ mod tests {
         assert_eq!(c.control_updates(), 6);
     }
 
+    /// Steps that are not a divisor of the control interval: an update at every instant the step
+    /// covers, none twice.
+    #[test]
+    fn control_instants_with_other_step_sizes() {
+        for h in [1e-4, 3e-4, 2.5 / 1024.0] {
+            let mut c = Controller::new(&ControllerParams::NOMINAL).unwrap();
+            let steps = (0.1 / h) as usize;
+            for _ in 0..steps {
+                c.step(0.0, 0.0, h).unwrap();
+            }
+            let end = steps as f64 * h;
+            // Instants k T with k T < end.
+            let expected = (end * 1024.0).ceil() as u64;
+            assert_eq!(c.control_updates(), expected, "h = {h}");
+        }
+    }
+
+    #[test]
+    fn controller_can_move_between_threads() {
+        fn assert_send_sync<T: Send + Sync>() {}
+        assert_send_sync::<Controller>();
+    }
+
     #[test]
     fn bad_inputs_are_errors() {
         let mut c = Controller::new(&ControllerParams::NOMINAL).unwrap();

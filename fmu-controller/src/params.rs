@@ -11,6 +11,24 @@ pub const CONTROL_INTERVAL: f64 = 1.0 / 1024.0;
 ///
 /// Parameters marked *(decision)* are this project's choices where the paper is silent
 /// (MODEL.md section 3); they are overridable.
+///
+/// Tuning record (closed loop with the paper's actuator, Jacobi timing at 4096 Hz, J2 / J1 for the
+/// first 15 s of El Centro S00E at 40 % and for a 3 mm 3.6 Hz sine over 4 s):
+///
+/// | Td (intervals) | command_delay 0 | command_delay 1/4096 s (nominal) |
+/// |---|---|---|
+/// | 1 | 3.14 % / 1.46 ms; 3.34 % | 3.65 % / 1.71 ms; 3.89 % |
+/// | 2 | 1.08 % / 0.49 ms; 1.18 % | 1.59 % / 0.73 ms; 1.71 % |
+/// | 3 | 0.99 % / 0; 1.17 % | **0.48 % / 0; 0.71 %** |
+/// | 4 | 3.05 % / 0; 3.30 % | 2.54 % / 0; 2.77 % |
+///
+/// The Kalman covariances hardly matter here (J2 identical to 3 digits over four decades of each):
+/// the prediction model is exact up to RK4 error and the measurement is noise-free, so the
+/// estimate stays on the plant once it has converged. They set how fast a wrong initial estimate
+/// converges: with one displacement measurement an output disturbance and the actuator's slow pole
+/// (0.988 per interval) are nearly indistinguishable, and the slowest error mode of the filter is
+/// 0.9924 per interval (time constant 0.13 s) at the nominal values (disturbance / command variance
+/// ratio 1e-4; the best ratio, 3e-4, gives 0.9903).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerParams {
     /// Control interval T (s): a new command every T, held in between (paper: 1/1024 s).
@@ -27,7 +45,7 @@ pub struct ControllerParams {
     pub velocity_limit: f64,
     /// Extrapolation delay Td of MODEL.md Eq. 10 (s): the reference is extrapolated one Td ahead
     /// from samples Td apart. Must be a positive multiple of the control interval
-    /// *(decision: 3 control intervals)*.
+    /// *(decision: 3 control intervals, the best of 1 to 4 in the tuning record above)*.
     pub extrapolation_delay: f64,
     /// Delay between a control instant and the moment the actuator starts applying the command
     /// computed there (s): one communication step of the Jacobi loop (1/4096 s), as the command
@@ -35,13 +53,13 @@ pub struct ControllerParams {
     /// model exactly. Must lie in [0, control_interval) *(decision: 1/4096 s)*.
     pub command_delay: f64,
     /// Kalman filter process noise: variance of a white disturbance on the command, per control
-    /// interval (m^2) *(decision)*.
+    /// interval (m^2) *(decision: 1e-8, a 0.1 mm command disturbance)*.
     pub process_noise: f64,
     /// Kalman filter measurement noise: variance of the displacement measurement (m^2)
-    /// *(decision)*.
+    /// *(decision: 1e-12, 1 um; the model has no displacement-sensor noise)*.
     pub measurement_noise: f64,
     /// Kalman filter disturbance noise: variance of the per-interval increment of the
-    /// output-disturbance random walk (m^2) *(decision)*.
+    /// output-disturbance random walk (m^2) *(decision: 1e-12, 1 um per interval)*.
     pub disturbance_noise: f64,
     /// Actuator transfer function used for prediction and estimation (paper: G(s) =
     /// 3060 / (s^2 + 267 s + 3060)).

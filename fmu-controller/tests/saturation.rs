@@ -60,3 +60,52 @@ fn fast_target_saturates_gracefully() {
     // them it overshoots the limit (reported above), but stays bounded.
     assert!(plant_velocity < 2.0 * limit, "plant |v| {plant_velocity}");
 }
+
+/// An infeasible QP (the plant kicked far outside the stroke limit) makes clarabel fail; the
+/// controller then applies the previous plan shifted by one interval, counts the failure and
+/// queues a warning, without an error.
+#[test]
+fn infeasible_qp_falls_back_to_the_shifted_plan() {
+    use nalgebra::Vector2;
+    let params = ControllerParams {
+        stroke_limit: 0.001,
+        ..ControllerParams::NOMINAL
+    };
+    let mut controller = Controller::new(&params).unwrap();
+    let h = 1.0 / 4096.0;
+    let mut actuator = Actuator::new(ActuatorModel::PAPER);
+    let mut previous_plan = controller.plan();
+    let (mut checked, mut nonzero) = (0, 0);
+    for n in 0..256 {
+        if n == 128 {
+            // An external kick to 5 mm, five times the stroke limit.
+            actuator.state = Vector2::new(0.005, 0.0);
+        }
+        let before = controller.control_updates();
+        let failures_before = controller.solver_failures();
+        controller.step(0.0005, actuator.displacement(), h).unwrap();
+        actuator.step(controller.command(), h);
+        if controller.control_updates() > before {
+            if controller.solver_failures() > failures_before {
+                let p = &previous_plan;
+                let shifted: Vec<f64> = (0..p.len()).map(|i| p[(i + 1).min(p.len() - 1)]).collect();
+                assert_eq!(controller.plan(), shifted, "step {n}");
+                assert_eq!(controller.command(), shifted[0]);
+                checked += 1;
+                if shifted[0] != 0.0 {
+                    nonzero += 1;
+                }
+            }
+            previous_plan = controller.plan();
+        }
+    }
+    println!("fallbacks checked: {checked} ({nonzero} with a nonzero command)");
+    assert!(
+        checked >= 4 && nonzero >= 1,
+        "{checked} fallbacks, {nonzero} nonzero"
+    );
+    let warnings = controller.take_warnings();
+    assert_eq!(warnings.len() as u64, controller.solver_failures());
+    assert!(warnings[0].contains("MPC solve failed"), "{}", warnings[0]);
+    assert!(controller.take_warnings().is_empty());
+}
