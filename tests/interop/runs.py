@@ -1,0 +1,110 @@
+"""Simulation runs of one FMU under its stimulus, by fmpy and by libcosim (libcosimpy 0.0.6).
+
+Both masters use the same loop order: set the inputs of t_k, doStep(t_k, h), read the outputs at
+t_k+1 (before the inputs of t_k+1 are set); the outputs at t_0 are read after initialisation
+with the inputs of t_0 set.
+"""
+
+from pathlib import Path
+
+import numpy as np
+from fmpy import read_model_description, simulate_fmu
+
+#: Nanoseconds per second (libcosim's clock counts integer nanoseconds).
+NS = 1_000_000_000
+
+
+def outputs_of(fmu: Path) -> list[tuple[str, str]]:
+    """(name, type) of every output variable of `fmu`, in model-description order."""
+    md = read_model_description(str(fmu))
+    return [(v.name, v.type) for v in md.modelVariables if v.causality == "output"]
+
+
+def default_step(fmu: Path) -> float:
+    """The DefaultExperiment stepSize of `fmu` (s)."""
+    md = read_model_description(str(fmu))
+    step = md.defaultExperiment.stepSize if md.defaultExperiment else None
+    assert step is not None, f"{fmu.name} declares no DefaultExperiment stepSize"
+    return float(step)
+
+
+def fmpy_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray]) -> np.ndarray:
+    """fmpy.simulate_fmu from times[0] to times[-1], one communication step per sample (the
+    samples must be equally spaced), recording every output at every communication point.
+
+    fmpy's communication points are start + k * step; they must equal `times` to rounding
+    (exactly when the step is a power of two)."""
+    from stimuli import fmpy_signal
+
+    step = float(times[1] - times[0])
+    result = simulate_fmu(
+        str(fmu),
+        start_time=float(times[0]),
+        stop_time=float(times[-1]),
+        output_interval=step,
+        input=fmpy_signal(times, inputs),
+        output=[name for name, _ in outputs_of(fmu)],
+    )
+    assert result["time"].shape == times.shape, f"fmpy made {result.size - 1} steps, not {times.size - 1}"
+    drift = np.max(np.abs(result["time"] - times))
+    assert drift <= 1e-15 * times[-1], f"fmpy's communication points differ from the input's by {drift} s"
+    return result
+
+
+def libcosim_times(step_ns: int, steps: int) -> np.ndarray:
+    """libcosim's communication points as the FMU sees them: k * step_ns nanoseconds converted
+    to seconds by one division (cosim::to_double_time_point), k = 0..steps."""
+    return np.array([k * step_ns / NS for k in range(steps + 1)])
+
+
+def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """libcosim with the FMU as its only slave at a fixed step of `step_ns` nanoseconds.
+
+    The inputs of t_0 are set as initial values; before step k the override manipulator sets
+    the inputs of t_k (held by the FMU over the step); a time-series observer records every
+    output at every step. Returns the outputs by name plus `time` (s)."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.WARNING)
+    steps = len(next(iter(inputs.values()))) - 1
+    execution = CosimExecution.from_step_size(step_size=step_ns)
+    slave = CosimLocalSlave(fmu_path=str(fmu), instance_name="slave")
+    index = execution.add_local_slave(local_slave=slave)
+    assert index >= 0, f"libcosim could not load {fmu}"
+    references = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
+
+    manipulator = CosimManipulator.create_override()
+    assert execution.add_manipulator(manipulator=manipulator)
+    observer = CosimObserver.create_time_series(buffer_size=steps + 1)
+    assert execution.add_observer(observer=observer)
+    outputs = [name for name, kind in outputs_of(fmu)]
+    assert all(kind == "Real" for _, kind in outputs_of(fmu)), "only Real outputs are observed here"
+    for name in outputs:
+        assert observer.start_time_series(index, references[name], CosimVariableType.REAL)
+
+    input_refs = [references[name] for name in inputs]
+    columns = np.column_stack([np.asarray(v, dtype=np.float64) for v in inputs.values()])
+    for ref, value in zip(input_refs, columns[0]):
+        assert execution.real_initial_value(index, ref, float(value))
+    for k in range(steps):
+        assert manipulator.slave_real_values(index, input_refs, columns[k].tolist())
+        assert execution.step(step_count=1), f"libcosim step {k} failed"
+
+    result = {}
+    for name in outputs:
+        # time_series_real_samples trims as many trailing samples as there are step numbers
+        # equal to 0, so step 0 itself costs one: fetch it alone (2 slots give the 1 sample),
+        # then steps 1..steps.
+        t0, s0, v0 = observer.time_series_real_samples(index, references[name], from_step=0, sample_count=2)
+        t1, s1, v1 = observer.time_series_real_samples(index, references[name], from_step=1, sample_count=steps)
+        step_numbers = np.array(s0 + s1)
+        assert np.array_equal(step_numbers, np.arange(steps + 1)), f"{name}: steps {step_numbers[:3]}..."
+        assert np.array_equal(np.array(t0 + t1), step_ns * np.arange(steps + 1)), f"{name}: sample times"
+        result[name] = np.array(v0 + v1)
+    result["time"] = libcosim_times(step_ns, steps)
+    return result
