@@ -1,0 +1,140 @@
+//! The pure-Rust instance (`srths_fmi::Instance`): state machine, checks, logging and states,
+//! without any C pointer.
+
+mod common;
+
+use common::{Counter, K, Lag, TAU, U, Y};
+use srths_fmi::instance::Category;
+use srths_fmi::{Instance, Phase, guid};
+
+fn lag() -> Instance<Lag> {
+    Instance::new("lag", &guid::<Lag>(), true, true).expect("instantiate")
+}
+
+#[test]
+fn the_state_machine_moves_through_the_fmi_phases() {
+    let mut i = lag();
+    assert_eq!(i.phase(), Phase::Instantiated);
+    i.setup_experiment(1.0, Some(2.0)).unwrap();
+    assert_eq!(i.time(), 1.0);
+    i.enter_initialization_mode().unwrap();
+    assert_eq!(i.phase(), Phase::Initialization);
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(i.phase(), Phase::StepComplete);
+    assert!(i.model().is_some());
+    i.do_step(1.0, 0.5).unwrap();
+    assert_eq!(i.time(), 1.5);
+    let e = i.do_step(1.5, 0.75).unwrap_err();
+    assert!(e.message.contains("stopTime"), "{}", e.message);
+    i.terminate().unwrap();
+    assert_eq!(i.phase(), Phase::Terminated);
+    i.reset().unwrap();
+    assert_eq!((i.phase(), i.time()), (Phase::Instantiated, 0.0));
+    assert!(i.model().is_none());
+}
+
+#[test]
+fn instantiation_checks_type_guid_and_name() {
+    let g = guid::<Lag>();
+    let fails = |name: &str, guid: &str, cs: bool| match Instance::<Lag>::new(name, guid, cs, true)
+    {
+        Ok(_) => panic!("instantiated {name:?} {guid} co-simulation = {cs}"),
+        Err(e) => e,
+    };
+    assert!(fails("x", &g, false).contains("Co-Simulation"));
+    assert!(fails("x", &guid::<Counter>(), true).contains("GUID mismatch"));
+    assert!(fails("", &g, true).contains("empty"));
+    assert_ne!(guid::<Lag>(), guid::<Counter>());
+}
+
+#[test]
+fn a_rejected_set_writes_nothing() {
+    let mut i = lag();
+    i.enter_initialization_mode().unwrap();
+    let e = i.set_real(&[TAU.vr, K.vr], &[0.2, 99.0]).unwrap_err();
+    assert!(
+        e.message.contains("'k'") && e.message.contains("outside [-10, 10]"),
+        "{}",
+        e.message
+    );
+    let mut out = [0.0; 2];
+    i.get_real(&[TAU.vr, K.vr], &mut out).unwrap();
+    assert_eq!(out, [0.1, 2.0]);
+    let e = i.set_real(&[TAU.vr], &[0.2, 0.3]).unwrap_err();
+    assert!(
+        e.message.contains("1 references but 2 values"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn the_log_mask_filters_categories() {
+    let mut i = lag();
+    assert!(i.take_log().is_empty(), "Instance::new logs nothing itself");
+    i.set_debug_logging(false, &["logEvents"]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert!(i.take_log().is_empty());
+    i.set_debug_logging(true, &["logAll"]).unwrap();
+    i.reset().unwrap();
+    let log = i.take_log();
+    assert_eq!(log.len(), 1);
+    assert_eq!(log[0].category, Category::Events);
+    let quiet = Instance::<Lag>::new("q", &guid::<Lag>(), true, false).unwrap();
+    drop(quiet);
+}
+
+#[test]
+fn states_round_trip_and_foreign_states_are_rejected() {
+    let mut i = lag();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.set_real(&[U.vr], &[1.0]).unwrap();
+    i.do_step(0.0, 0.01).unwrap();
+    let bytes = i.serialize_state().unwrap();
+    i.do_step(0.01, 0.01).unwrap();
+    let mut y = [0.0];
+    i.get_real(&[Y.vr], &mut y).unwrap();
+    i.deserialize_state(&bytes).unwrap();
+    assert_eq!(i.time(), 0.01);
+    i.do_step(0.01, 0.01).unwrap();
+    let mut again = [0.0];
+    i.get_real(&[Y.vr], &mut again).unwrap();
+    assert_eq!(y[0].to_bits(), again[0].to_bits());
+    // A state of another model (another GUID) is refused, even with a valid checksum.
+    let mut c = Instance::<Counter>::new("c", &guid::<Counter>(), true, false).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    let foreign = c.serialize_state().unwrap();
+    let e = i.deserialize_state(&foreign).unwrap_err();
+    assert!(e.message.contains("another FMU"), "{}", e.message);
+    let e = i.check_state(&foreign).unwrap_err();
+    assert!(
+        e.message.starts_with("fmi2DeSerializeFMUstate"),
+        "{}",
+        e.message
+    );
+    assert_eq!(i.time(), 0.02, "a rejected state changes nothing");
+}
+
+#[test]
+fn getters_in_initialization_mode_build_the_model() {
+    // Reading any variable in initialisation mode builds the model from the parameters set so
+    // far, so an inconsistent intermediate parameter set makes even a parameter read fail
+    // (with the model's message); consistent parameters read back fine.
+    let mut i = lag();
+    i.enter_initialization_mode().unwrap();
+    i.set_boolean(&[common::FROZEN.vr], &[true]).unwrap();
+    i.set_real(&[K.vr], &[0.0]).unwrap();
+    let mut tau = [0.0];
+    let e = i.get_real(&[TAU.vr], &mut tau).unwrap_err();
+    assert!(
+        e.message.contains("fmi2GetReal") && e.message.contains("frozen"),
+        "{}",
+        e.message
+    );
+    i.set_real(&[K.vr], &[1.0]).unwrap();
+    i.get_real(&[TAU.vr], &mut tau).unwrap();
+    assert_eq!(tau, [0.1]);
+}
