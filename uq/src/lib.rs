@@ -3,16 +3,20 @@
 //! universal Kriging, Sobol' indices, kernel densities and the `srths surrogate` command.
 
 pub mod basis;
+pub mod command;
 pub mod input;
 pub mod kde;
 pub mod kriging;
 pub mod lars;
 pub mod lhs;
 pub mod pce;
+pub mod plots;
 pub mod results;
 pub mod sobol_mc;
+pub mod synthetic;
 pub mod testfns;
 pub mod validation;
 
+pub use command::{SurrogateArgs, SurrogateReport, surrogate_command};
 pub use input::{CAMPAIGN_INPUTS, CampaignInput, Distribution, Inputs, Marginal, campaign_inputs};
 pub use lhs::latin_hypercube;

@@ -1,0 +1,470 @@
+//! `srths surrogate`: from a campaign's results file to validation errors, moments, Sobol'
+//! indices, densities and the paper's Figures 8 to 10 (MODEL.md sections 7 and 8).
+
+use crate::input::{Inputs, campaign_inputs};
+use crate::kde::{Density, kde};
+use crate::kriging::{Kriging, KrigingOptions};
+use crate::pce::{Pce, PceOptions, SobolIndices};
+use crate::plots::{DensityPanel, Histogram, SobolBars};
+use crate::results::{CampaignResults, INPUT_COLUMNS, QOI_COLUMNS, read_results};
+use crate::sobol_mc::{SobolMc, SobolMcOptions, sobol_indices};
+use crate::validation::{relative_error, split_indices, take};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `srths surrogate`.
+#[derive(Debug, Clone)]
+pub struct SurrogateArgs {
+    /// Campaign results CSV.
+    pub results: PathBuf,
+    /// Output directory (created if missing) for the JSON report and the figures.
+    pub out_dir: PathBuf,
+    /// Seed of the train/validation split, the Kriging optimiser, the density samples and the
+    /// Monte Carlo Sobol' estimation (each derived from it by a fixed offset).
+    pub seed: u64,
+    /// Fraction of the ok runs used for training (MODEL.md: 0.8).
+    pub train_fraction: f64,
+    /// Surrogate samples per QoI for the densities (1,000,000).
+    pub density_samples: usize,
+    /// Grid points of the kernel densities.
+    pub density_grid: usize,
+    /// Base sample size of the Monte Carlo Sobol' estimation.
+    pub sobol_samples: usize,
+    /// Bootstrap replicates of the Monte Carlo Sobol' intervals.
+    pub bootstrap: usize,
+    /// Draw the figures.
+    pub figures: bool,
+    /// Print the summary to stdout.
+    pub print: bool,
+}
+
+impl SurrogateArgs {
+    /// Defaults of MODEL.md section 7 for a results file and an output directory.
+    pub fn new(results: PathBuf, out_dir: PathBuf) -> Self {
+        SurrogateArgs {
+            results,
+            out_dir,
+            seed: 2024,
+            train_fraction: 0.8,
+            density_samples: 1_000_000,
+            density_grid: 512,
+            sobol_samples: 10_000,
+            bootstrap: 200,
+            figures: true,
+            print: true,
+        }
+    }
+}
+
+/// PCE part of a QoI's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct PceReport {
+    pub validation_error: f64,
+    pub loo_corrected: f64,
+    pub loo: f64,
+    pub degree: u32,
+    pub q_norm: f64,
+    pub terms: usize,
+    pub mean: f64,
+    pub std: f64,
+    /// Analytic Sobol' indices from the coefficients.
+    pub sobol: SobolIndices,
+    /// Monte Carlo Sobol' indices of the PCE (cross-check).
+    pub sobol_mc: SobolMc,
+    pub fit_seconds: f64,
+}
+
+/// Kriging part of a QoI's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct KrigingReport {
+    pub validation_error: f64,
+    pub loo: f64,
+    /// Kernel that won (smallest LOO error) and all candidates (name, log-likelihood, LOO).
+    pub kernel: String,
+    pub candidates: Vec<(String, f64, f64)>,
+    /// Correlation lengths in standardised input units.
+    pub theta: Vec<f64>,
+    pub log_likelihood: f64,
+    pub nugget: f64,
+    pub sobol_mc: SobolMc,
+    pub fit_seconds: f64,
+}
+
+/// Sample moments.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Moments {
+    pub mean: f64,
+    pub std: f64,
+}
+
+fn moments(v: &[f64]) -> Moments {
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    Moments {
+        mean,
+        std: var.sqrt(),
+    }
+}
+
+/// Report of one QoI.
+#[derive(Debug, Clone, Serialize)]
+pub struct QoiReport {
+    pub name: String,
+    pub unit: String,
+    /// Moments of the ok runs.
+    pub runs: Moments,
+    pub pce: PceReport,
+    pub kriging: KrigingReport,
+    /// "pce" or "kriging": smaller validation error.
+    pub chosen: String,
+    /// Moments of the chosen surrogate over the density samples.
+    pub surrogate_moments: Moments,
+    /// Total Sobol' indices of the chosen surrogate (PCE: analytic; Kriging: Monte Carlo).
+    pub total_indices: Vec<f64>,
+    /// Density of the chosen surrogate's samples.
+    pub density: Density,
+    pub density_seconds: f64,
+}
+
+/// Report of `srths surrogate`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SurrogateReport {
+    pub results_file: String,
+    pub ok_runs: usize,
+    pub failed_runs: usize,
+    pub train_runs: usize,
+    pub validation_runs: usize,
+    pub seed: u64,
+    pub density_samples: usize,
+    pub inputs: Vec<String>,
+    pub qois: Vec<QoiReport>,
+    /// The paper's total indices (both QoIs alike): L_c 85.13 %, M 13.76 %.
+    pub paper_total_indices: Vec<(String, f64)>,
+    pub figures: Vec<String>,
+    pub json: String,
+}
+
+impl SurrogateReport {
+    /// Human-readable summary.
+    pub fn summary(&self) -> String {
+        let mut s = format!(
+            "srths surrogate: {} ({} ok runs, {} failed; {} train / {} validation, seed {})\n",
+            self.results_file,
+            self.ok_runs,
+            self.failed_runs,
+            self.train_runs,
+            self.validation_runs,
+            self.seed
+        );
+        for q in &self.qois {
+            s += &format!(
+                "\n{} [{}]: runs mean {:.4e} std {:.4e}\n  PCE: validation error {:.3e}, corrected LOO {:.3e}, degree {}, q {}, {} terms\n  Kriging ({}): validation error {:.3e}, LOO {:.3e}, log-likelihood {:.3}\n  chosen: {} (surrogate mean {:.4e}, std {:.4e}; KDE bandwidth {:.3e})\n",
+                q.name,
+                q.unit,
+                q.runs.mean,
+                q.runs.std,
+                q.pce.validation_error,
+                q.pce.loo_corrected,
+                q.pce.degree,
+                q.pce.q_norm,
+                q.pce.terms,
+                q.kriging.kernel,
+                q.kriging.validation_error,
+                q.kriging.loo,
+                q.kriging.log_likelihood,
+                q.chosen,
+                q.surrogate_moments.mean,
+                q.surrogate_moments.std,
+                q.density.bandwidth
+            );
+            s += "  input    S_i(PCE)  S_Ti(PCE)  S_Ti(MC, chosen) [95 % CI]\n";
+            let mc = if q.chosen == "pce" {
+                &q.pce.sobol_mc
+            } else {
+                &q.kriging.sobol_mc
+            };
+            for (i, name) in self.inputs.iter().enumerate() {
+                s += &format!(
+                    "  {:6} {:9.4} {:10.4} {:10.4} [{:.4}, {:.4}]\n",
+                    name,
+                    q.pce.sobol.first[i],
+                    q.pce.sobol.total[i],
+                    mc.total[i].value,
+                    mc.total[i].low,
+                    mc.total[i].high
+                );
+            }
+        }
+        s += "\npaper (both QoIs): L_c 85.13 %, M 13.76 %, the rest small\n";
+        s += &format!("wrote {}\n", self.json);
+        for f in &self.figures {
+            s += &format!("wrote {f}\n");
+        }
+        s
+    }
+}
+
+fn fit_qoi(
+    inputs: &Inputs,
+    res: &CampaignResults,
+    q: usize,
+    train: &[usize],
+    valid: &[usize],
+    args: &SurrogateArgs,
+) -> Result<(QoiReport, Vec<f64>, Vec<f64>), String> {
+    let name = QOI_COLUMNS[q];
+    let ctx = |e: String| format!("{name}: {e}");
+    let xt = take(&res.x, train);
+    let yt = take(&res.y[q], train);
+    let xv = take(&res.x, valid);
+    let yv = take(&res.y[q], valid);
+
+    let t = Instant::now();
+    let pce = Pce::fit(inputs, &xt, &yt, &PceOptions::default()).map_err(ctx)?;
+    let pce_time = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let kopts = KrigingOptions {
+        seed: args.seed.wrapping_add(17 + q as u64),
+        ..KrigingOptions::default()
+    };
+    let kr = Kriging::fit(&xt, &yt, &kopts).map_err(ctx)?;
+    let kr_time = t.elapsed().as_secs_f64();
+    let pce_err = relative_error(&yv, &pce.eval_many(&xv));
+    let kr_err = relative_error(&yv, &kr.predict_mean_many(&xv));
+
+    let mc_opts = SobolMcOptions {
+        n: args.sobol_samples,
+        second_order: true,
+        bootstrap: args.bootstrap,
+        confidence: 0.95,
+        seed: args.seed.wrapping_add(101 + q as u64),
+    };
+    let pce_mc = sobol_indices(inputs, |x| pce.eval_many(x), &mc_opts).map_err(ctx)?;
+    let kr_mc = sobol_indices(inputs, |x| kr.predict_mean_many(x), &mc_opts).map_err(ctx)?;
+
+    let t = Instant::now();
+    let samples = inputs.sample_lhs(
+        args.density_samples,
+        args.seed.wrapping_add(1000 + q as u64),
+    );
+    let y_pce = pce.eval_many(&samples);
+    let y_kr = kr.predict_mean_many(&samples);
+    let chosen_pce = pce_err <= kr_err;
+    let chosen = if chosen_pce { &y_pce } else { &y_kr };
+    let density = kde(chosen, args.density_grid, None).map_err(ctx)?;
+    let density_seconds = t.elapsed().as_secs_f64();
+    let sob = pce.sobol();
+    let total_indices = if chosen_pce {
+        sob.total.clone()
+    } else {
+        kr_mc.total.iter().map(|e| e.value).collect()
+    };
+    let rep = QoiReport {
+        name: name.to_string(),
+        unit: if q == 0 { "m" } else { "N" }.to_string(),
+        runs: moments(&res.y[q]),
+        pce: PceReport {
+            validation_error: pce_err,
+            loo_corrected: pce.loo_corrected,
+            loo: pce.loo,
+            degree: pce.degree,
+            q_norm: pce.q_norm,
+            terms: pce.terms(),
+            mean: pce.mean(),
+            std: pce.variance().sqrt(),
+            sobol: sob,
+            sobol_mc: pce_mc,
+            fit_seconds: pce_time,
+        },
+        kriging: KrigingReport {
+            validation_error: kr_err,
+            loo: kr.loo,
+            kernel: kr.kernel.name(),
+            candidates: kr.candidates.clone(),
+            theta: kr.theta.clone(),
+            log_likelihood: kr.log_likelihood,
+            nugget: kr.nugget,
+            sobol_mc: kr_mc,
+            fit_seconds: kr_time,
+        },
+        chosen: if chosen_pce { "pce" } else { "kriging" }.to_string(),
+        surrogate_moments: moments(chosen),
+        total_indices,
+        density,
+        density_seconds,
+    };
+    Ok((rep, y_pce, y_kr))
+}
+
+/// Runs `srths surrogate`: reads the campaign results, fits both surrogates for both QoIs on
+/// the seeded 80 % training split, validates them on the other 20 %, picks the better one per
+/// QoI, computes moments, Sobol' indices and densities from `density_samples` surrogate
+/// samples, writes `surrogate_report.json` and Figures 8-10 (PNG and SVG) to `out_dir`.
+pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String> {
+    if !(args.train_fraction > 0.0 && args.train_fraction < 1.0) {
+        return Err(format!(
+            "surrogate: train_fraction must be in (0, 1), got {}",
+            args.train_fraction
+        ));
+    }
+    if args.density_samples < 1000 {
+        return Err(format!(
+            "surrogate: density_samples must be >= 1000, got {}",
+            args.density_samples
+        ));
+    }
+    let res = read_results(&args.results)?;
+    let inputs = campaign_inputs();
+    let n = res.x.len();
+    let (train, valid) = split_indices(n, args.train_fraction, args.seed);
+    if valid.len() < 5 {
+        return Err(format!(
+            "surrogate: only {} validation runs out of {n}; use more runs or a smaller train_fraction",
+            valid.len()
+        ));
+    }
+    std::fs::create_dir_all(&args.out_dir)
+        .map_err(|e| format!("surrogate: cannot create {}: {e}", args.out_dir.display()))?;
+    let mut qois = Vec::new();
+    let mut samples = Vec::new();
+    for q in 0..2 {
+        let (r, yp, yk) = fit_qoi(&inputs, &res, q, &train, &valid, args)?;
+        qois.push(r);
+        samples.push((yp, yk));
+    }
+    let mut figures = Vec::new();
+    if args.figures {
+        figures = draw_figures(args, &res, &inputs, &qois, &samples)?;
+    }
+    let json = args.out_dir.join("surrogate_report.json");
+    let mut rep = SurrogateReport {
+        results_file: args.results.display().to_string(),
+        ok_runs: n,
+        failed_runs: res.failed,
+        train_runs: train.len(),
+        validation_runs: valid.len(),
+        seed: args.seed,
+        density_samples: args.density_samples,
+        inputs: inputs.names(),
+        qois,
+        paper_total_indices: vec![("L_c".into(), 0.8513), ("M".into(), 0.1376)],
+        figures: figures.iter().map(|p| p.display().to_string()).collect(),
+        json: json.display().to_string(),
+    };
+    let text = serde_json::to_string_pretty(&rep).map_err(|e| format!("surrogate: JSON: {e}"))?;
+    std::fs::write(&json, text)
+        .map_err(|e| format!("surrogate: cannot write {}: {e}", json.display()))?;
+    rep.json = json.display().to_string();
+    if args.print {
+        print!("{}", rep.summary());
+    }
+    Ok(rep)
+}
+
+fn draw_figures(
+    args: &SurrogateArgs,
+    res: &CampaignResults,
+    inputs: &Inputs,
+    qois: &[QoiReport],
+    samples: &[(Vec<f64>, Vec<f64>)],
+) -> Result<Vec<PathBuf>, String> {
+    let mut files = Vec::new();
+    let cols: Vec<Vec<f64>> = (0..6)
+        .map(|k| res.x.iter().map(|r| r[k]).collect())
+        .collect();
+    let mut panels: Vec<Histogram> = inputs
+        .marginals
+        .iter()
+        .zip(&cols)
+        .map(|(m, v)| Histogram {
+            label: format!("{} ({})", m.name, m.unit),
+            values: v,
+        })
+        .collect();
+    panels.push(Histogram {
+        label: "mean |x1| (m)".into(),
+        values: &res.y[0],
+    });
+    panels.push(Histogram {
+        label: "mean |f| (N)".into(),
+        values: &res.y[1],
+    });
+    files.extend(crate::plots::figure_histograms(
+        &args.out_dir.join("fig8_histograms"),
+        &panels,
+    )?);
+
+    let others: Vec<Density> = qois
+        .iter()
+        .zip(samples)
+        .map(|(q, (yp, yk))| {
+            let other = if q.chosen == "pce" { yk } else { yp };
+            kde(other, args.density_grid, None)
+        })
+        .collect::<Result<_, _>>()?;
+    let dpanels: Vec<DensityPanel> = qois
+        .iter()
+        .zip(&others)
+        .enumerate()
+        .map(|(k, (q, other))| {
+            let (cn, on) = if q.chosen == "pce" {
+                ("PCE", "Kriging")
+            } else {
+                ("Kriging", "PCE")
+            };
+            DensityPanel {
+                label: if k == 0 {
+                    "mean |x1| (m)".into()
+                } else {
+                    "mean |f| (N)".into()
+                },
+                runs: &res.y[k],
+                curves: vec![
+                    (
+                        format!("{cn} (chosen), {:.0e} samples", args.density_samples as f64),
+                        &q.density.x,
+                        &q.density.pdf,
+                    ),
+                    (
+                        format!("{on}, {:.0e} samples", args.density_samples as f64),
+                        &other.x,
+                        &other.pdf,
+                    ),
+                ],
+            }
+        })
+        .collect();
+    files.extend(crate::plots::figure_densities(
+        &args.out_dir.join("fig9_densities"),
+        &dpanels,
+    )?);
+
+    let names: Vec<String> = INPUT_COLUMNS.iter().map(|s| s.to_string()).collect();
+    let bars = SobolBars {
+        inputs: &names,
+        series: qois
+            .iter()
+            .map(|q| {
+                (
+                    format!(
+                        "{} ({})",
+                        if q.name == QOI_COLUMNS[0] {
+                            "mean |x1|"
+                        } else {
+                            "mean |f|"
+                        },
+                        q.chosen
+                    ),
+                    q.total_indices.clone(),
+                )
+            })
+            .collect(),
+    };
+    files.extend(crate::plots::figure_sobol(
+        &args.out_dir.join("fig10_sobol_total"),
+        &bars,
+    )?);
+    Ok(files)
+}
