@@ -61,8 +61,11 @@ def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict
     """libcosim with the FMU as its only slave at a fixed step of `step_ns` nanoseconds.
 
     The inputs of t_0 are set as initial values; before step k the override manipulator sets
-    the inputs of t_k (held by the FMU over the step); a time-series observer records every
-    output at every step. Returns the outputs by name plus `time` (s)."""
+    the inputs of t_k (held by the FMU over the step). A time-series observer records the Real
+    and Integer outputs at every step, t_0 included. libcosim has no Boolean time series, so
+    Boolean outputs are read from a last-value observer after every step: t_1 on only (the
+    last values cannot be read between initialisation and the first step). Returns the outputs
+    by name plus `time` (s)."""
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -80,12 +83,19 @@ def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict
 
     manipulator = CosimManipulator.create_override()
     assert execution.add_manipulator(manipulator=manipulator)
-    observer = CosimObserver.create_time_series(buffer_size=steps + 1)
-    assert execution.add_observer(observer=observer)
-    outputs = [name for name, kind in outputs_of(fmu)]
-    assert all(kind == "Real" for _, kind in outputs_of(fmu)), "only Real outputs are observed here"
-    for name in outputs:
-        assert observer.start_time_series(index, references[name], CosimVariableType.REAL)
+    series = CosimObserver.create_time_series(buffer_size=steps + 1)
+    assert execution.add_observer(observer=series)
+    last = CosimObserver.create_last_value()
+    assert execution.add_observer(observer=last)
+    kinds = {"Real": CosimVariableType.REAL, "Integer": CosimVariableType.INTEGER}
+    outputs = outputs_of(fmu)
+    unsupported = [f"{name} ({kind})" for name, kind in outputs if kind not in kinds and kind != "Boolean"]
+    assert not unsupported, f"outputs libcosim cannot observe here: {unsupported}"
+    for name, kind in outputs:
+        if kind in kinds:
+            assert series.start_time_series(index, references[name], kinds[kind])
+    booleans = [references[name] for name, kind in outputs if kind == "Boolean"]
+    boolean_rows = []
 
     input_refs = [references[name] for name in inputs]
     columns = np.column_stack([np.asarray(v, dtype=np.float64) for v in inputs.values()])
@@ -94,17 +104,73 @@ def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict
     for k in range(steps):
         assert manipulator.slave_real_values(index, input_refs, columns[k].tolist())
         assert execution.step(step_count=1), f"libcosim step {k} failed"
+        if booleans:
+            boolean_rows.append(last.last_boolean_values(index, booleans))
 
-    result = {}
-    for name in outputs:
-        # time_series_real_samples trims as many trailing samples as there are step numbers
-        # equal to 0, so step 0 itself costs one: fetch it alone (2 slots give the 1 sample),
-        # then steps 1..steps.
-        t0, s0, v0 = observer.time_series_real_samples(index, references[name], from_step=0, sample_count=2)
-        t1, s1, v1 = observer.time_series_real_samples(index, references[name], from_step=1, sample_count=steps)
-        step_numbers = np.array(s0 + s1)
-        assert np.array_equal(step_numbers, np.arange(steps + 1)), f"{name}: steps {step_numbers[:3]}..."
+    result = {"time": libcosim_times(step_ns, steps)}
+    for name, kind in outputs:
+        if kind == "Boolean":
+            continue
+        samples = series.time_series_real_samples if kind == "Real" else series.time_series_integer_samples
+        # The samples call trims as many trailing samples as there are step numbers equal to 0,
+        # so step 0 itself costs one: fetch it alone (2 slots give the 1 sample), then 1..steps.
+        t0, s0, v0 = samples(index, references[name], from_step=0, sample_count=2)
+        t1, s1, v1 = samples(index, references[name], from_step=1, sample_count=steps)
+        assert np.array_equal(np.array(s0 + s1), np.arange(steps + 1)), f"{name}: step numbers"
         assert np.array_equal(np.array(t0 + t1), step_ns * np.arange(steps + 1)), f"{name}: sample times"
-        result[name] = np.array(v0 + v1)
-    result["time"] = libcosim_times(step_ns, steps)
+        result[name] = np.array(v0 + v1, dtype=np.float64 if kind == "Real" else np.int32)
+    for column, (name, kind) in enumerate((n, k) for n, k in outputs if k == "Boolean"):
+        result[name] = np.array([row[column] for row in boolean_rows], dtype=np.bool_)
+    return result
+
+
+def fmpy_master_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The FMU driven through fmpy's FMI 2.0 binding (fmpy.fmi2.FMU2Slave) by a master loop that
+    steps exactly from times[k] to times[k+1], for grids fmpy.simulate_fmu cannot reproduce
+    (it computes its points as start + k * step). Same order as `fmpy_run`: the inputs of t_0
+    set in initialisation mode, then for every k set the inputs of t_k, doStep, read."""
+    import shutil
+
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu))
+    variables = {v.name: v for v in md.modelVariables}
+    outputs = outputs_of(fmu)
+    by_kind = {kind: [variables[n].valueReference for n, k in outputs if k == kind] for _, kind in outputs}
+    input_refs = [variables[name].valueReference for name in inputs]
+    columns = np.column_stack([np.asarray(v, dtype=np.float64) for v in inputs.values()])
+    unzipped = extract(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="slave")
+    getters = {"Real": slave.getReal, "Integer": slave.getInteger, "Boolean": slave.getBoolean}
+    rows = {kind: [] for kind in by_kind}
+
+    def read():
+        for kind, refs in by_kind.items():
+            rows[kind].append(getters[kind](refs))
+
+    try:
+        slave.instantiate()
+        slave.setupExperiment(startTime=float(times[0]))
+        slave.enterInitializationMode()
+        slave.setReal(input_refs, columns[0].tolist())
+        slave.exitInitializationMode()
+        read()
+        for k in range(times.size - 1):
+            slave.setReal(input_refs, columns[k].tolist())
+            slave.doStep(currentCommunicationPoint=float(times[k]),
+                         communicationStepSize=float(times[k + 1] - times[k]))
+            read()
+        slave.terminate()
+        slave.freeInstance()
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+    dtypes = {"Real": np.float64, "Integer": np.int32, "Boolean": np.bool_}
+    result = {"time": times}
+    for kind, refs in by_kind.items():
+        table = np.array(rows[kind], dtype=dtypes[kind])
+        names = [n for n, k in outputs if k == kind]
+        for column, name in enumerate(names):
+            result[name] = table[:, column]
     return result

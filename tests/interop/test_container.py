@@ -62,4 +62,4 @@ def test_container_matches_direct_fmu(cached_runs, tmp_path, name):
 
     wrapped = runs.fmpy_run(container, times, inputs)
     names = [n for n, _ in runs.outputs_of(fmu_path(name))]
-    assert_agree(wrapped, direct, names, 1e-12, f"{name}: container vs direct FMU in fmpy")
+    assert_agree(wrapped, direct, names, 1e-12, f"{name}: container vs direct FMU in fmpy", allow_zero=True)
