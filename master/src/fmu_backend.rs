@@ -14,6 +14,13 @@ use std::sync::Arc;
 /// puts them), fixed at compile time; override with `--fmu-dir`.
 pub const DEFAULT_FMU_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../build/fmus");
 
+/// `$SRTHS_FMU_DIR` if set (as `scripts/build-fmus` honours it), else [`DEFAULT_FMU_DIR`].
+pub fn default_fmu_dir() -> PathBuf {
+    std::env::var_os("SRTHS_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_FMU_DIR))
+}
+
 /// The units and their FMU files (`<dir>/srths_<unit>.fmu`).
 pub const FMU_FILES: [(&str, &str); 3] = [
     (STRUCTURE, "srths_structure.fmu"),

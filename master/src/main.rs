@@ -69,7 +69,7 @@ struct Common {
     backend: BackendKind,
     /// Folder holding srths_structure.fmu, srths_damper.fmu, srths_controller.fmu (default:
     /// build/fmus under the workspace root, as written by scripts/build-fmus).
-    #[arg(long, default_value = DEFAULT_FMU_DIR)]
+    #[arg(long, env = "SRTHS_FMU_DIR", default_value = DEFAULT_FMU_DIR)]
     fmu_dir: PathBuf,
 }
 

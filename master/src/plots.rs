@@ -56,6 +56,38 @@ struct Figure<'a> {
     window: (f64, f64),
 }
 
+/// Most points drawn per curve: longer windows are reduced to the minimum and maximum of each
+/// of `MAX_POINTS / 2` equal buckets (in time order), which keeps every peak visible.
+const MAX_POINTS: usize = 4000;
+
+/// The (t, y) points of a curve to draw inside `window`.
+fn envelope(t: &[f64], y: &[f64], window: (f64, f64), scale: f64) -> Vec<(f64, f64)> {
+    let idx: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] >= window.0 && t[k] <= window.1)
+        .collect();
+    if idx.len() <= MAX_POINTS {
+        return idx.iter().map(|&k| (t[k], y[k] * scale)).collect();
+    }
+    let buckets = MAX_POINTS / 2;
+    let mut out = Vec::with_capacity(MAX_POINTS);
+    for b in 0..buckets {
+        let chunk = &idx[b * idx.len() / buckets..(b + 1) * idx.len() / buckets];
+        let (mut lo, mut hi) = (chunk[0], chunk[0]);
+        for &k in chunk {
+            if y[k] < y[lo] {
+                lo = k;
+            }
+            if y[k] > y[hi] {
+                hi = k;
+            }
+        }
+        for k in [lo.min(hi), lo.max(hi)] {
+            out.push((t[k], y[k] * scale));
+        }
+    }
+    out
+}
+
 fn draw<DB: DrawingBackend>(area: DrawingArea<DB, Shift>, t: &[f64], f: &Figure) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -94,10 +126,7 @@ where
         let color = c.color;
         chart
             .draw_series(LineSeries::new(
-                t.iter()
-                    .zip(c.y)
-                    .filter(|(ti, _)| **ti >= t0 && **ti <= t1)
-                    .map(|(ti, y)| (*ti, y * f.scale)),
+                envelope(t, c.y, f.window, f.scale),
                 color.stroke_width(1),
             ))
             .map_err(|e| anyhow!("{e:?}"))?

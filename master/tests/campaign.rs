@@ -1,0 +1,158 @@
+//! Campaign bookkeeping end to end through the FMUs: determinism, failure isolation, and resume
+//! after SIGKILL. Needs the FMUs: `bash scripts/build-fmus` (or `$SRTHS_FMU_DIR`).
+
+use srths::campaign::{CampaignSpec, design::lhs_design, run_campaign};
+use srths::excitation::{Excitation, ExcitationSettings};
+use srths::fmu_backend::{FmuBackend, default_fmu_dir};
+use srths::record::Record;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+fn fmus() -> FmuBackend {
+    FmuBackend::new(&default_fmu_dir()).unwrap_or_else(|e| {
+        panic!("{e:#}\n(these tests need the FMUs: run `bash scripts/build-fmus` first)")
+    })
+}
+
+fn spec(design: Vec<[f64; 6]>, workers: usize) -> CampaignSpec {
+    let s = ExcitationSettings {
+        max_duration: Some(2.0),
+        tail: 0.5,
+        ..Default::default()
+    };
+    let e = Excitation::new(&Record::default_record(), &s).unwrap();
+    CampaignSpec {
+        settings: serde_json::json!({ "test": "campaign", "design": srths::campaign::design_sha256(&design) }),
+        design,
+        accel: Arc::new(e.accel),
+        step: e.step,
+        workers,
+        progress: false,
+    }
+}
+
+fn rows(path: &Path) -> Vec<csv::StringRecord> {
+    csv::Reader::from_path(path)
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap())
+        .collect()
+}
+
+#[test]
+fn same_seed_gives_identical_results_on_one_or_two_workers() {
+    let backend = fmus();
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let design = lhs_design(4, 11).unwrap();
+    let sa = run_campaign(&backend, &spec(design.clone(), 2), &a).unwrap();
+    let sb = run_campaign(&backend, &spec(design, 1), &b).unwrap();
+    assert_eq!((sa.n_ok, sa.n_failed, sb.n_ok), (4, 0, 4));
+    let fa = std::fs::read(a.join("results.csv")).unwrap();
+    assert_eq!(fa, std::fs::read(b.join("results.csv")).unwrap());
+    let r = rows(&a.join("results.csv"));
+    // Different inputs give different QoIs, all physical.
+    for row in &r {
+        let x1: f64 = row[7].parse().unwrap();
+        let f: f64 = row[8].parse().unwrap();
+        assert!(x1 > 1e-5 && x1 < 1e-2 && f > 1.0 && f < 2000.0, "{row:?}");
+    }
+    assert_ne!(&r[0][7], &r[1][7]);
+    // Resuming a finished campaign runs nothing and keeps the file.
+    let again = run_campaign(&backend, &spec(lhs_design(4, 11).unwrap(), 2), &a).unwrap();
+    assert_eq!(again.resumed, 4);
+    assert_eq!(fa, std::fs::read(a.join("results.csv")).unwrap());
+    // Another design in the same folder is refused.
+    let e = run_campaign(&backend, &spec(lhs_design(4, 12).unwrap(), 2), &a).unwrap_err();
+    assert!(format!("{e:#}").contains("other settings"), "{e:#}");
+}
+
+#[test]
+fn an_invalid_sample_fails_alone() {
+    let backend = fmus();
+    let dir = tempfile::tempdir().unwrap();
+    let mut design = lhs_design(4, 5).unwrap();
+    design[1][1] = -0.635; // L_c < 0: the structure FMU must refuse it.
+    let s = run_campaign(&backend, &spec(design, 2), dir.path()).unwrap();
+    assert_eq!((s.n_ok, s.n_failed), (3, 1));
+    let r = rows(&dir.path().join("results.csv"));
+    assert_eq!(&r[1][12], "failed");
+    assert!(r[1][13].contains("structure"), "reason: {}", &r[1][13]);
+    assert!(r[1][7].is_empty());
+    for k in [0, 2, 3] {
+        assert_eq!(&r[k][12], "ok");
+        assert!(r[k][13].is_empty());
+    }
+}
+
+fn srths(args: &[&str], out: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_srths"));
+    c.arg("campaign")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .arg("--fmu-dir")
+        .arg(default_fmu_dir())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    c
+}
+
+fn data_rows(path: &Path) -> usize {
+    std::fs::read_to_string(path)
+        .map(|t| t.matches('\n').count().saturating_sub(1))
+        .unwrap_or(0)
+}
+
+#[test]
+fn a_campaign_killed_with_sigkill_resumes_to_the_identical_file() {
+    let args = [
+        "--samples",
+        "10",
+        "--seed",
+        "3",
+        "--duration",
+        "3",
+        "--tail",
+        "0.5",
+        "--workers",
+        "1",
+        "--quiet",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
+    assert!(srths(&args, &whole).status().unwrap().success());
+
+    let csv = killed.join("results.csv");
+    let mut child = srths(&args, &killed).spawn().unwrap();
+    let start = Instant::now();
+    while data_rows(&csv) < 3 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = data_rows(&csv);
+    assert!(
+        done < 10,
+        "the campaign finished before the kill ({done} rows)"
+    );
+    // A torn last line, as a kill in the middle of a write leaves it.
+    let mut text = std::fs::read_to_string(&csv).unwrap();
+    text.push_str("7,0.81,0.6");
+    std::fs::write(&csv, text).unwrap();
+
+    assert!(srths(&args, &killed).status().unwrap().success());
+    assert_eq!(
+        std::fs::read(&csv).unwrap(),
+        std::fs::read(whole.join("results.csv")).unwrap()
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(killed.join("campaign.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["status"]["completed"], true);
+    assert!(json["status"]["resumed_samples"].as_u64().unwrap() >= 3);
+    assert_eq!(json["settings"]["seed"], 3);
+}
