@@ -17,8 +17,8 @@ FMU_DIR = Path(os.environ.get("SRTHS_FMU_DIR", ROOT / "build" / "fmus"))
 
 FMUS = {
     "srths_structure": stimuli.structure_inputs,
-    # "srths_damper": stimuli.damper_inputs,
-    # "srths_controller": stimuli.controller_inputs,
+    "srths_damper": stimuli.damper_inputs,
+    "srths_controller": stimuli.controller_inputs,
 }
 
 
