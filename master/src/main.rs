@@ -30,6 +30,9 @@ enum Command {
     /// Latin Hypercube campaign over the six lognormal inputs, one hybrid run per sample
     /// (resumable: rerun the same command after an interruption).
     Campaign(CampaignArgs),
+    /// PCE and Kriging surrogates of a campaign's QoIs, validation, Sobol' indices and
+    /// densities (srths_uq::surrogate_command).
+    Surrogate(SurrogateCli),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -104,6 +107,56 @@ struct CampaignArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+#[derive(Args)]
+struct SurrogateCli {
+    /// Campaign results CSV.
+    #[arg(long, default_value = "srths-campaign/results.csv")]
+    results: PathBuf,
+    /// Output folder (JSON report, Figures 8-10).
+    #[arg(long, default_value = "srths-surrogate")]
+    out: PathBuf,
+    /// Seed of the train/validation split, the Kriging optimiser and the surrogate samples.
+    #[arg(long, default_value_t = 2024)]
+    seed: u64,
+    /// Fraction of the successful runs used for training.
+    #[arg(long, default_value_t = 0.8)]
+    train_fraction: f64,
+    /// Surrogate samples per QoI for the kernel densities.
+    #[arg(long, default_value_t = 1_000_000)]
+    density_samples: usize,
+    /// Grid points of the kernel densities.
+    #[arg(long, default_value_t = 512)]
+    density_grid: usize,
+    /// Base sample size of the Monte Carlo Sobol' check.
+    #[arg(long, default_value_t = 10_000)]
+    sobol_samples: usize,
+    /// Bootstrap replicates of the Monte Carlo Sobol' intervals.
+    #[arg(long, default_value_t = 200)]
+    bootstrap: usize,
+    /// Skip the figures.
+    #[arg(long)]
+    no_figures: bool,
+    /// Do not print the summary.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn surrogate(a: &SurrogateCli) -> Result<()> {
+    let args = srths_uq::SurrogateArgs {
+        seed: a.seed,
+        train_fraction: a.train_fraction,
+        density_samples: a.density_samples,
+        density_grid: a.density_grid,
+        sobol_samples: a.sobol_samples,
+        bootstrap: a.bootstrap,
+        figures: !a.no_figures,
+        print: !a.quiet,
+        ..srths_uq::SurrogateArgs::new(a.results.clone(), a.out.clone())
+    };
+    srths_uq::surrogate_command(&args).map_err(|e| anyhow::anyhow!(e))?;
+    Ok(())
 }
 
 struct Prepared {
@@ -217,6 +270,7 @@ fn main() {
     let result = match &cli.command {
         Command::Run(a) => run(a),
         Command::Campaign(a) => campaign_cmd(a),
+        Command::Surrogate(a) => surrogate(a),
     };
     if let Err(e) = result {
         eprintln!("srths: error: {e:#}");

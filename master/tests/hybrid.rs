@@ -25,8 +25,8 @@ fn excitation(duration: Option<f64>, tail: f64) -> Excitation {
 
 #[test]
 fn fmu_coupling_equals_in_process_coupling_bit_for_bit() {
-    // 4 s of the strong motion plus 0.5 s of tail: 18432 steps, every signal of the run.
-    let e = excitation(Some(4.0), 0.5);
+    // 5 s of the record (its PGA is at 4.3 s) plus 0.5 s of tail: 22528 steps, every signal.
+    let e = excitation(Some(5.0), 0.5);
     let via_fmus = nominal_run(&fmus(), &e, RUN_PROBES).unwrap();
     let in_process = nominal_run(&RustBackend, &e, RUN_PROBES).unwrap();
     assert_eq!(via_fmus.series.names, in_process.series.names);
