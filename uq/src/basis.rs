@@ -208,6 +208,47 @@ impl Basis {
         s
     }
 
+    /// Adds sum_k coef_k psi_k(u_b) to `out[b]` for a block of B points given input-major
+    /// (`u[i * B + b]` is input i of point b); `table` is scratch space. Vectorises over the block.
+    pub fn eval_sum_block<const B: usize>(
+        &self,
+        u: &[f64],
+        coef: &[f64],
+        table: &mut Vec<[f64; B]>,
+        out: &mut [f64; B],
+    ) {
+        let w = self.max_degree + 1;
+        let dims = self.spaces.len();
+        table.resize(dims * w, [0.0; B]);
+        for (i, rec) in self.rec.iter().enumerate() {
+            let ui = &u[i * B..(i + 1) * B];
+            table[i * w] = [1.0; B];
+            let mut prev = [0.0; B];
+            for (n, &(a, b)) in rec.iter().enumerate() {
+                let cur = table[i * w + n];
+                let mut next = [0.0; B];
+                for k in 0..B {
+                    next[k] = a * ui[k] * cur[k] - b * prev[k];
+                }
+                prev = cur;
+                table[i * w + n + 1] = next;
+            }
+        }
+        for (k, &c) in coef.iter().enumerate() {
+            let f = &self.factors[self.offsets[k]..self.offsets[k + 1]];
+            let mut acc = [c; B];
+            for &fi in f {
+                let t = &table[fi];
+                for b in 0..B {
+                    acc[b] *= t[b];
+                }
+            }
+            for b in 0..B {
+                out[b] += acc[b];
+            }
+        }
+    }
+
     /// Design matrix (row-major, n x len) at standard-space points.
     pub fn design(&self, u: &[Vec<f64>]) -> Vec<f64> {
         let p = self.len();

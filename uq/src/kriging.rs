@@ -130,11 +130,12 @@ pub struct KrigingOptions {
     /// correlation matrix is not positive definite, up to `max_nugget`.
     pub nugget: f64,
     pub max_nugget: f64,
-    /// Differential evolution: population size (0: 5 x dims, at least 15) and generations.
+    /// Differential evolution: population size (0: 3 x dims, at least 15) and generations.
     pub population: usize,
     pub generations: usize,
-    /// COBYLA evaluations of the local refinement.
-    pub local_evaluations: usize,
+    /// BFGS iterations of each local refinement, and how many of the best DE points start one.
+    pub local_iterations: usize,
+    pub local_starts: usize,
     /// Seed of the global optimiser.
     pub seed: u64,
 }
@@ -152,12 +153,13 @@ impl Default for KrigingOptions {
                     anisotropy: Anisotropy::Separable,
                 },
             ],
-            theta_bounds: (1e-2, 1e2),
+            theta_bounds: (1e-2, 1e3),
             nugget: 1e-10,
             max_nugget: 1e-4,
             population: 0,
-            generations: 30,
-            local_evaluations: 400,
+            generations: 10,
+            local_iterations: 100,
+            local_starts: 2,
             seed: 20_240_501,
         }
     }
@@ -181,6 +183,20 @@ pub struct KrigingData {
 impl KrigingData {
     /// Standardises `x` (physical rows) by their sample mean and standard deviation.
     pub fn new(x: &[Vec<f64>], y: &[f64]) -> Result<Self, String> {
+        Self::build(x, y, None)
+    }
+
+    /// Standardises `x` with a given shift and scale per input.
+    pub fn new_standardised(
+        x: &[Vec<f64>],
+        y: &[f64],
+        shift: &[f64],
+        scale: &[f64],
+    ) -> Result<Self, String> {
+        Self::build(x, y, Some((shift, scale)))
+    }
+
+    fn build(x: &[Vec<f64>], y: &[f64], given: Option<(&[f64], &[f64])>) -> Result<Self, String> {
         let n = x.len();
         if n != y.len() {
             return Err(format!(
@@ -211,6 +227,13 @@ impl KrigingData {
             }
             shift[k] = m;
             scale[k] = v.sqrt();
+        }
+        if let Some((s0, s1)) = given {
+            if s0.len() != d || s1.len() != d || s1.iter().any(|v| !(*v > 0.0)) {
+                return Err("kriging: invalid standardisation".into());
+            }
+            shift.copy_from_slice(s0);
+            scale.copy_from_slice(s1);
         }
         let xs: Vec<Vec<f64>> = x
             .iter()
@@ -339,6 +362,180 @@ pub fn log_likelihood(
     gls(data, kernel, theta, nugget, nugget.max(1e-4)).map(|g| g.log_likelihood)
 }
 
+/// Concentrated log-likelihood and its gradient with respect to z = ln(theta):
+/// d l / d z_k = 1/2 [alpha^T dR alpha / sigma^2 - tr(R^-1 dR)], alpha = R^-1 (y - F beta)
+/// (the GLS trend and the ML variance make their own derivatives vanish).
+pub fn log_likelihood_gradient(
+    data: &KrigingData,
+    kernel: &Kernel,
+    z: &[f64],
+    nugget: f64,
+    max_nugget: f64,
+) -> Option<(f64, Vec<f64>)> {
+    let theta: Vec<f64> = z.iter().map(|v| v.exp()).collect();
+    let g = gls(data, kernel, &theta, nugget, max_nugget)?;
+    let n = data.x.len();
+    let d = data.dims();
+    let resid = &data.y - &data.f * &g.beta;
+    let alpha = g.chol.solve(&resid);
+    let rinv = g.chol.inverse();
+    let inv: Vec<f64> = theta.iter().map(|t| 1.0 / t).collect();
+    let (c, five) = match kernel.family {
+        MaternFamily::Matern52 => (5f64.sqrt(), true),
+        MaternFamily::Matern32 => (3f64.sqrt(), false),
+    };
+    let mut grad = vec![0.0; d];
+    let mut s = vec![0.0; d];
+    let mut pair = 0;
+    for i in 0..n {
+        for j in 0..i {
+            let w = alpha[i] * alpha[j] / g.sigma2 - rinv[(i, j)];
+            let dif = &data.diffs[pair * d..(pair + 1) * d];
+            pair += 1;
+            match kernel.anisotropy {
+                Anisotropy::Separable => {
+                    let mut poly = 1.0;
+                    let mut sum = 0.0;
+                    for l in 0..d {
+                        s[l] = c * dif[l].abs() * inv[l];
+                        poly *= if five {
+                            1.0 + s[l] + s[l] * s[l] / 3.0
+                        } else {
+                            1.0 + s[l]
+                        };
+                        sum += s[l];
+                    }
+                    let r = poly * (-sum).exp();
+                    for l in 0..d {
+                        let sl = s[l];
+                        let factor = if five {
+                            sl * sl * (1.0 + sl) / (3.0 + 3.0 * sl + sl * sl)
+                        } else {
+                            sl * sl / (1.0 + sl)
+                        };
+                        grad[l] += w * r * factor;
+                    }
+                }
+                Anisotropy::Ellipsoidal => {
+                    let mut h2 = 0.0;
+                    for l in 0..d {
+                        s[l] = dif[l] * inv[l];
+                        h2 += s[l] * s[l];
+                    }
+                    let sh = c * h2.sqrt();
+                    let e = (-sh).exp();
+                    let common = if five {
+                        c * c * (1.0 + sh) / 3.0 * e
+                    } else {
+                        c * c * e
+                    };
+                    for l in 0..d {
+                        grad[l] += w * common * s[l] * s[l];
+                    }
+                }
+            }
+        }
+    }
+    Some((g.log_likelihood, grad))
+}
+
+/// BFGS on an unconstrained reparametrisation of the box (z = lo + (hi - lo) sigmoid(w)) with
+/// Armijo backtracking; maximises the log-likelihood from `z0`. Returns (z, log-likelihood).
+fn bfgs_local(
+    data: &KrigingData,
+    kernel: &Kernel,
+    z0: &[f64],
+    lo: f64,
+    hi: f64,
+    opts: &KrigingOptions,
+) -> Option<(Vec<f64>, f64)> {
+    let d = z0.len();
+    let span = hi - lo;
+    let sig = |w: f64| 1.0 / (1.0 + (-w).exp());
+    let to_z = |w: &[f64]| -> Vec<f64> { w.iter().map(|&v| lo + span * sig(v)).collect() };
+    // objective (negative log-likelihood) and gradient in w
+    let eval = |w: &[f64]| -> Option<(f64, Vec<f64>)> {
+        let z = to_z(w);
+        let (ll, gz) = log_likelihood_gradient(data, kernel, &z, opts.nugget, opts.max_nugget)?;
+        let g = w
+            .iter()
+            .zip(&gz)
+            .map(|(&v, &gk)| {
+                let sv = sig(v);
+                -gk * span * sv * (1.0 - sv)
+            })
+            .collect();
+        Some((-ll, g))
+    };
+    let mut w: Vec<f64> = z0
+        .iter()
+        .map(|&z| {
+            let p = ((z - lo) / span).clamp(1e-4, 1.0 - 1e-4);
+            (p / (1.0 - p)).ln()
+        })
+        .collect();
+    let (mut f, mut g) = eval(&w)?;
+    let mut h = vec![vec![0.0; d]; d];
+    for (k, row) in h.iter_mut().enumerate() {
+        row[k] = 1.0;
+    }
+    for _ in 0..opts.local_iterations {
+        let mut p: Vec<f64> = (0..d)
+            .map(|i| -(0..d).map(|j| h[i][j] * g[j]).sum::<f64>())
+            .collect();
+        let mut slope: f64 = p.iter().zip(&g).map(|(a, b)| a * b).sum();
+        if slope >= 0.0 {
+            // not a descent direction: restart from steepest descent
+            for (i, row) in h.iter_mut().enumerate() {
+                row.iter_mut().for_each(|v| *v = 0.0);
+                row[i] = 1.0;
+            }
+            p = g.iter().map(|v| -v).collect();
+            slope = -g.iter().map(|v| v * v).sum::<f64>();
+        }
+        let pn = p.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut step = if pn > 3.0 { 3.0 / pn } else { 1.0 };
+        let mut accepted = None;
+        for _ in 0..30 {
+            let wn: Vec<f64> = w.iter().zip(&p).map(|(a, b)| a + step * b).collect();
+            if let Some((fn_, gn)) = eval(&wn)
+                && fn_ <= f + 1e-4 * step * slope
+            {
+                accepted = Some((wn, fn_, gn));
+                break;
+            }
+            step *= 0.5;
+        }
+        let Some((wn, fn_, gn)) = accepted else { break };
+        let sv: Vec<f64> = wn.iter().zip(&w).map(|(a, b)| a - b).collect();
+        let yv: Vec<f64> = gn.iter().zip(&g).map(|(a, b)| a - b).collect();
+        let sy: f64 = sv.iter().zip(&yv).map(|(a, b)| a * b).sum();
+        let df = f - fn_;
+        w = wn;
+        f = fn_;
+        g = gn;
+        if sy > 1e-12 {
+            // H <- (I - rho s y^T) H (I - rho y s^T) + rho s s^T
+            let rho = 1.0 / sy;
+            let hy: Vec<f64> = (0..d)
+                .map(|i| (0..d).map(|j| h[i][j] * yv[j]).sum())
+                .collect();
+            let yhy: f64 = yv.iter().zip(&hy).map(|(a, b)| a * b).sum();
+            for i in 0..d {
+                for j in 0..d {
+                    h[i][j] += -rho * (hy[i] * sv[j] + sv[i] * hy[j])
+                        + (rho * rho * yhy + rho) * sv[i] * sv[j];
+                }
+            }
+        }
+        let gmax = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if gmax < 1e-7 || df.abs() < 1e-11 * f.abs().max(1.0) {
+            break;
+        }
+    }
+    Some((to_z(&w), -f))
+}
+
 /// A fitted universal Kriging model.
 #[derive(Debug, Clone)]
 pub struct Kriging {
@@ -376,7 +573,7 @@ struct CorrBuffers {
 }
 
 /// Differential evolution (DE/rand/1/bin) in a box, population evaluated in parallel;
-/// returns the best point and value (minimisation).
+/// returns the final population and its values (minimisation).
 fn differential_evolution<F>(
     f: &F,
     lower: &[f64],
@@ -385,7 +582,7 @@ fn differential_evolution<F>(
     generations: usize,
     seed: u64,
     seeds: &[Vec<f64>],
-) -> (Vec<f64>, f64)
+) -> (Vec<Vec<f64>>, Vec<f64>)
 where
     F: Fn(&[f64]) -> f64 + Sync,
 {
@@ -445,17 +642,11 @@ where
             }
         }
     }
-    let (bi, bv) = val
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(i, v)| (i, *v))
-        .expect("non-empty population");
-    (pop[bi].clone(), bv)
+    (pop, val)
 }
 
 /// Maximum-likelihood correlation lengths for one kernel: differential evolution on
-/// ln(theta) followed by COBYLA from the best point. Returns (theta, log-likelihood).
+/// ln(theta) followed by BFGS (analytic gradient) from the best points. Returns (theta, log-likelihood).
 pub fn optimise_theta(
     data: &KrigingData,
     kernel: &Kernel,
@@ -476,12 +667,12 @@ pub fn optimise_theta(
         }
     };
     let pop = if opts.population == 0 {
-        (5 * d).max(15)
+        (3 * d).max(15)
     } else {
         opts.population
     };
-    let start = vec![vec![0.0; d], vec![1f64.ln().max(lower[0]); d]];
-    let (z0, v0) = differential_evolution(
+    let start = vec![vec![0.0; d], vec![3f64.ln().min(upper[0]); d]];
+    let (pop_all, val_all) = differential_evolution(
         &cost,
         &lower,
         &upper,
@@ -490,26 +681,29 @@ pub fn optimise_theta(
         opts.seed,
         &start,
     );
-    let bounds: Vec<(f64, f64)> = lower.iter().copied().zip(upper.iter().copied()).collect();
-    let local = cobyla::minimize(
-        |z: &[f64], _: &mut ()| cost(z),
-        &z0,
-        &bounds,
-        &[] as &[&dyn cobyla::Func<()>],
-        (),
-        opts.local_evaluations,
-        cobyla::RhoBeg::All(0.3),
-        Some(cobyla::StopTols {
-            ftol_rel: 1e-12,
-            xtol_rel: 1e-8,
-            ..cobyla::StopTols::default()
-        }),
-    );
-    let (z, v) = match local {
-        Ok((_, z, v)) if v < v0 => (z, v),
-        Err((_, z, v)) if v < v0 => (z, v),
-        _ => (z0, v0),
-    };
+    let best = (0..val_all.len())
+        .min_by(|&a, &b| val_all[a].total_cmp(&val_all[b]))
+        .expect("non-empty population");
+    let (z0, v0) = (pop_all[best].clone(), val_all[best]);
+    // local refinement by BFGS with the analytic gradient from the best DE points (in parallel)
+    let mut order: Vec<usize> = (0..pop_all.len()).collect();
+    order.sort_by(|&a, &b| val_all[a].total_cmp(&val_all[b]));
+    let starts: Vec<Vec<f64>> = order
+        .iter()
+        .take(opts.local_starts.max(1))
+        .map(|&i| pop_all[i].clone())
+        .collect();
+    let locals: Vec<Option<(Vec<f64>, f64)>> = starts
+        .par_iter()
+        .map(|z| bfgs_local(data, kernel, z, lower[0], upper[0], opts))
+        .collect();
+    let (mut z, mut v) = (z0, v0);
+    for (zl, ll) in locals.into_iter().flatten() {
+        if -ll < v {
+            z = zl;
+            v = -ll;
+        }
+    }
     if v >= 1e299 {
         return Err(format!(
             "kriging: the correlation matrix of kernel {} is singular for every tried theta",
@@ -740,5 +934,102 @@ impl Kriging {
     /// Relative error of the predictions on a held-out set.
     pub fn validation_error(&self, x: &[Vec<f64>], y: &[f64]) -> f64 {
         relative_error(y, &self.predict_mean_many(x))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn data() -> KrigingData {
+        let inputs = crate::testfns::ishigami_inputs();
+        let x = inputs.sample_lhs(30, 2);
+        let y: Vec<f64> = x
+            .iter()
+            .map(|r| crate::testfns::ishigami(r, 7.0, 0.1))
+            .collect();
+        // a linear trend would be enough; the quadratic one (10 terms) still fits 30 points
+        KrigingData::new(&x, &y).unwrap()
+    }
+
+    fn kernels() -> Vec<Kernel> {
+        let mut k = Vec::new();
+        for family in [MaternFamily::Matern52, MaternFamily::Matern32] {
+            for anisotropy in [Anisotropy::Separable, Anisotropy::Ellipsoidal] {
+                k.push(Kernel { family, anisotropy });
+            }
+        }
+        k
+    }
+
+    #[test]
+    fn analytic_gradient_matches_finite_differences() {
+        let d = data();
+        for k in kernels() {
+            let z = [0.3, -0.2, 0.5];
+            let (_, g) = log_likelihood_gradient(&d, &k, &z, 1e-10, 1e-10).unwrap();
+            for l in 0..3 {
+                let h = 1e-5;
+                let mut zp = z;
+                let mut zm = z;
+                zp[l] += h;
+                zm[l] -= h;
+                let th = |z: &[f64]| z.iter().map(|v| v.exp()).collect::<Vec<_>>();
+                let fd = (log_likelihood(&d, &k, &th(&zp), 1e-10).unwrap()
+                    - log_likelihood(&d, &k, &th(&zm), 1e-10).unwrap())
+                    / (2.0 * h);
+                assert!(
+                    (fd - g[l]).abs() < 1e-5 * fd.abs().max(1.0),
+                    "{}: {l}: {fd} vs {}",
+                    k.name(),
+                    g[l]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn predictor_interpolates_and_loo_matches_refits() {
+        let d = data();
+        let k = kernels()[0];
+        let theta = vec![1.5, 0.8, 2.0];
+        let m = Kriging::with_theta(d.clone(), k, theta.clone(), 1e-10, 1e-10).unwrap();
+        let phys = |r: &[f64]| -> Vec<f64> {
+            r.iter()
+                .enumerate()
+                .map(|(j, v)| v * d.scale[j] + d.shift[j])
+                .collect()
+        };
+        for (i, r) in d.x.iter().enumerate().take(5) {
+            let (mu, var) = m.predict(&phys(r));
+            assert!(
+                (mu - d.y[i]).abs() < 1e-6 * d.y.amax(),
+                "{mu} vs {}",
+                d.y[i]
+            );
+            assert!(var < 1e-6 * m.sigma2);
+            assert!((m.predict_mean(&phys(r)) - mu).abs() < 1e-9 * d.y.amax());
+        }
+        // brute-force leave-one-out with the same theta (trend re-estimated each time)
+        let n = d.x.len();
+        let mut num = 0.0;
+        for out in 0..n {
+            let keep: Vec<usize> = (0..n).filter(|&i| i != out).collect();
+            let xk: Vec<Vec<f64>> = keep.iter().map(|&i| phys(&d.x[i])).collect();
+            let yk: Vec<f64> = keep.iter().map(|&i| d.y[i]).collect();
+            let mut dk = KrigingData::new(&xk, &yk).unwrap();
+            // keep the full-data standardisation so that theta means the same
+            dk = KrigingData::new_standardised(&xk, &yk, &d.shift, &d.scale).unwrap_or(dk);
+            let mk = Kriging::with_theta(dk, k, theta.clone(), 1e-10, 1e-10).unwrap();
+            num += (mk.predict_mean(&phys(&d.x[out])) - d.y[out]).powi(2);
+        }
+        let ym = d.y.mean();
+        let den: f64 = d.y.iter().map(|v| (v - ym).powi(2)).sum();
+        assert!(
+            (num / den - m.loo).abs() < 1e-6 * m.loo,
+            "{} vs {}",
+            num / den,
+            m.loo
+        );
     }
 }

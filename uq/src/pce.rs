@@ -260,21 +260,63 @@ impl Pce {
         self.eval_with(&self.maps(), x, &mut u, &mut Vec::new())
     }
 
-    /// Evaluates the expansion at many physical points, in parallel.
+    /// Evaluates the expansion at many physical points, in parallel, in vectorised blocks.
     pub fn eval_many(&self, x: &[Vec<f64>]) -> Vec<f64> {
+        const B: usize = 32;
         let maps = self.maps();
         let d = self.inputs.dim();
-        x.par_iter()
-            .with_min_len(1024)
-            .map_init(
-                || (vec![0.0; d], Vec::new()),
-                |(u, table), r| self.eval_with(&maps, r, u, table),
-            )
-            .collect()
+        let mut out = vec![0.0; x.len()];
+        out.par_chunks_mut(B)
+            .zip(x.par_chunks(B))
+            .with_min_len(32)
+            .for_each_init(
+                || (vec![0.0; d * B], Vec::new()),
+                |(u, table), (o, rows)| {
+                    for (b, r) in rows.iter().enumerate() {
+                        for (i, m) in maps.iter().enumerate() {
+                            u[i * B + b] = m.apply(r[i]);
+                        }
+                    }
+                    // pad a partial block with the origin (results discarded)
+                    for b in rows.len()..B {
+                        for i in 0..d {
+                            u[i * B + b] = 0.0;
+                        }
+                    }
+                    let mut acc = [0.0; B];
+                    self.basis
+                        .eval_sum_block::<B>(u, &self.coefficients, table, &mut acc);
+                    o.copy_from_slice(&acc[..rows.len()]);
+                },
+            );
+        out
     }
 
     /// Number of retained terms.
     pub fn terms(&self) -> usize {
         self.coefficients.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_evaluation_matches_pointwise_evaluation() {
+        let f = crate::testfns::PowerProduct::campaign_like();
+        let x = f.inputs.sample_lhs(60, 3);
+        let y: Vec<f64> = x.iter().map(|r| f.eval(r)).collect();
+        let opts = PceOptions {
+            degrees: vec![1, 2, 3],
+            q_norms: vec![1.0],
+            ..PceOptions::default()
+        };
+        let p = Pce::fit(&f.inputs, &x, &y, &opts).unwrap();
+        let xt = f.inputs.sample_lhs(77, 4);
+        let many = p.eval_many(&xt);
+        for (r, m) in xt.iter().zip(&many) {
+            assert!((p.eval(r) - m).abs() < 1e-12 * m.abs().max(1.0));
+        }
     }
 }
