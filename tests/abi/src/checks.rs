@@ -1219,3 +1219,49 @@ pub fn reset_restores_start_values(case: &Case) {
         "reset run differs from fresh"
     );
 }
+
+/// Emits one `#[test]` per generic check for a [`Case`] constant:
+/// `srths_abi_tests::abi_checks!(CASE);` in an FMU's test file.
+#[macro_export]
+macro_rules! abi_checks {
+    ($case:expr) => {
+        $crate::abi_checks!(@tests $case;
+            life_cycle,
+            exports_exactly_fmi2_cs,
+            illegal_calls_are_rejected,
+            unknown_value_references_are_rejected,
+            wrong_types_are_rejected,
+            null_pointers_are_rejected,
+            fixed_parameters_cannot_change_after_init,
+            non_finite_values_are_rejected,
+            out_of_range_parameters_are_rejected,
+            bad_steps_are_rejected,
+            bad_instantiations_return_null,
+            unsupported_functions_are_errors,
+            null_callbacks_and_resource_locations_work,
+            percent_signs_are_printed_literally,
+            debug_logging_honours_categories,
+            state_rollback_is_exact,
+            serialized_state_round_trips,
+            corrupted_states_are_rejected,
+            threads_match_a_serial_run,
+            reset_restores_start_values,
+        );
+
+        #[test]
+        fn model_description_obeys_fmi_rules() {
+            let case = $case;
+            let md = &case.fmu().md;
+            md.check_fmi_rules().unwrap();
+            assert_eq!(md.model_identifier(), format!("srths_{}", case.fmu));
+        }
+    };
+    (@tests $case:expr; $($check:ident),* $(,)?) => {
+        $(
+            #[test]
+            fn $check() {
+                $crate::checks::$check(&$case);
+            }
+        )*
+    };
+}

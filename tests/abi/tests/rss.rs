@@ -7,12 +7,26 @@ const CYCLES: usize = 10_000;
 /// Allowed VmRSS growth over the cycles after the warm-up (bytes).
 const BOUND: u64 = 2 << 20;
 
-const FMUS: &[Case] = &[Case {
-    fmu: "structure",
-    positive_parameters: &[],
-    inputs: &[("a_g", 2.0, 1.5), ("f", 200.0, 4.0)],
-    steps: 1,
-}];
+const FMUS: &[Case] = &[
+    Case {
+        fmu: "structure",
+        positive_parameters: &[],
+        inputs: &[("a_g", 2.0, 1.5), ("f", 200.0, 4.0)],
+        steps: 1,
+    },
+    Case {
+        fmu: "damper",
+        positive_parameters: &[],
+        inputs: &[("u", 0.002, 2.0)],
+        steps: 1,
+    },
+    Case {
+        fmu: "controller",
+        positive_parameters: &[],
+        inputs: &[("x_ref", 0.002, 1.5), ("x_meas", 0.0018, 1.5)],
+        steps: 1,
+    },
+];
 
 #[test]
 fn instantiate_free_cycles_keep_resident_memory_flat() {
