@@ -128,8 +128,18 @@ pub const CAMPAIGN_PARAMETERS: [CampaignParameter; 6] = [
     param("K_wa", DAMPER, "k_wa"),
 ];
 
-/// Nominal values of the campaign inputs (SI), the means of MODEL.md Table 1.
-pub const NOMINAL_INPUTS: [f64; 6] = [0.762, 0.635, 1000.0, 0.05, 978.0, 60.11];
+/// Nominal values of the campaign inputs (SI): the units' own defaults (the crates' NOMINAL
+/// parameters, which the FMUs declare as start values), so that a nominal run through the
+/// master equals a run of the FMUs left at their defaults. These are the means of MODEL.md
+/// Table 1; note K_xa = 9.78 Ns/cm * 100 = 977.9999999999999 Ns/m in binary floating point.
+pub const NOMINAL_INPUTS: [f64; 6] = [
+    fmu_structure::StructureParams::NOMINAL.l_b,
+    fmu_structure::StructureParams::NOMINAL.l_c,
+    fmu_structure::StructureParams::NOMINAL.m,
+    fmu_structure::StructureParams::NOMINAL.zeta,
+    fmu_damper::DamperParams::NOMINAL.k_xa,
+    fmu_damper::DamperParams::NOMINAL.k_wa,
+];
 
 /// A parameter assignment handed to a back end before initialisation.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,0 +1,160 @@
+//! Speed of the hybrid master, side by side in one run (`cargo bench -p srths --bench hybrid`):
+//! - one nominal run through the FMUs: wall time and real-time factor (target >= 100x);
+//! - the FMI overhead: that run over the same coupling in-process (target <= 1.1);
+//! - the same Jacobi loop driven from Python by fmpy, per step, over the Rust master (target
+//!   >= 50x; needs the venv of scripts/venv, or $SRTHS_PYTHON);
+//! - campaign throughput on 1 and 2 workers and the parallel efficiency (target >= 1.8x).
+//! Needs the FMUs (`bash scripts/build-fmus`). Times are the best of `REPEATS` (shared machine).
+//! Environment: SRTHS_BENCH_SAMPLES (campaign runs per measurement, default 8).
+
+use srths::backend::Backend;
+use srths::campaign::{CampaignSpec, design::lhs_design, run_campaign};
+use srths::excitation::{Excitation, ExcitationSettings};
+use srths::fmu_backend::{FmuBackend, default_fmu_dir};
+use srths::record::Record;
+use srths::run::{nominal_run, write_series_csv};
+use srths::rust_backend::RustBackend;
+use srths::wiring::{CAMPAIGN_PROBES, RUN_PROBES};
+use std::path::PathBuf;
+use std::process::Command;
+use std::sync::Arc;
+use std::time::Instant;
+
+const REPEATS: usize = 3;
+
+fn best_run(backend: &dyn Backend, e: &Excitation) -> f64 {
+    (0..REPEATS)
+        .map(|_| {
+            nominal_run(backend, e, CAMPAIGN_PROBES)
+                .expect("nominal run")
+                .wall_time_s
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<f64, String> {
+    let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
+    let python = std::env::var_os("SRTHS_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join(".venv/bin/python"));
+    if !python.exists() {
+        return Err(format!("{} missing (run scripts/venv)", python.display()));
+    }
+    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+    let series = dir.path().join("series.csv");
+    let out = nominal_run(&RustBackend, e_short, RUN_PROBES).map_err(|e| format!("{e:#}"))?;
+    write_series_csv(&series, &out.series).map_err(|e| format!("{e:#}"))?;
+    let mut best = f64::INFINITY;
+    for _ in 0..REPEATS.min(2) {
+        let o = Command::new(&python)
+            .arg(root.join("tests/master/fmpy_coupling.py"))
+            .arg("--fmu-dir")
+            .arg(default_fmu_dir())
+            .arg("--series")
+            .arg(&series)
+            .arg("--time")
+            .output()
+            .map_err(|e| e.to_string())?;
+        if !o.status.success() {
+            return Err(String::from_utf8_lossy(&o.stderr).into_owned());
+        }
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).map_err(|e| e.to_string())?;
+        let per_step = v["wall_time_s"].as_f64().unwrap() / v["steps"].as_f64().unwrap();
+        best = best.min(per_step);
+    }
+    Ok(best)
+}
+
+fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: usize) -> f64 {
+    (0..REPEATS.min(2))
+        .map(|_| {
+            let dir = tempfile::tempdir().unwrap();
+            let design = lhs_design(n, 1).unwrap();
+            let spec = CampaignSpec {
+                settings: serde_json::json!({ "bench": workers }),
+                design,
+                accel: Arc::new(e.accel.clone()),
+                step: e.step,
+                workers,
+                progress: false,
+            };
+            let start = Instant::now();
+            let s = run_campaign(backend, &spec, dir.path()).expect("campaign");
+            assert_eq!(s.n_failed, 0);
+            start.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    let fmus = FmuBackend::new(&default_fmu_dir()).unwrap_or_else(|e| {
+        panic!("{e:#}\n(the benchmark needs the FMUs: run `bash scripts/build-fmus` first)")
+    });
+    let record = Record::default_record();
+    let full = Excitation::new(&record, &ExcitationSettings::default()).unwrap();
+    let sim = full.duration();
+    let steps = full.n_steps() as f64;
+
+    let t_fmu = best_run(&fmus, &full);
+    let t_rust = best_run(&RustBackend, &full);
+    println!("hybrid master benchmark (best of {REPEATS}; {steps} steps, {sim:.2} s simulated)");
+    println!(
+        "  nominal run through the FMUs : {t_fmu:8.3} s wall, {:7.1}x faster than real time (target >= 100x), {:.2} us/step",
+        sim / t_fmu,
+        t_fmu / steps * 1e6
+    );
+    println!(
+        "  same coupling in-process     : {t_rust:8.3} s wall, {:7.1}x faster than real time",
+        sim / t_rust
+    );
+    println!(
+        "  FMI overhead (FMU / in-process): {:.3} (target <= 1.1)",
+        t_fmu / t_rust
+    );
+
+    let short = Excitation::new(
+        &record,
+        &ExcitationSettings {
+            max_duration: Some(10.0),
+            tail: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    match fmpy_seconds_per_step(&short) {
+        Ok(py) => println!(
+            "  fmpy-driven loop             : {:8.2} us/step ({} steps); Rust master {:.1}x faster (target >= 50x)",
+            py * 1e6,
+            short.n_steps(),
+            py / (t_fmu / steps)
+        ),
+        Err(e) => println!("  fmpy-driven loop             : not measured: {e}"),
+    }
+
+    let n: usize = std::env::var("SRTHS_BENCH_SAMPLES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(8);
+    let c1 = campaign_seconds(&fmus, &full, n, 1);
+    let c2 = campaign_seconds(&fmus, &full, n, 2);
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    println!(
+        "  campaign, {n} full runs, 1 worker : {c1:8.3} s, {:.3} runs/s",
+        n as f64 / c1
+    );
+    println!(
+        "  campaign, {n} full runs, 2 workers: {c2:8.3} s, {:.3} runs/s; speed-up {:.2}x (target >= 1.8x), parallel efficiency {:.0} % ({cores} cores visible)",
+        n as f64 / c2,
+        c1 / c2,
+        50.0 * c1 / c2
+    );
+    if cores > 2 {
+        let call = campaign_seconds(&fmus, &full, n, cores);
+        println!(
+            "  campaign, {n} full runs, {cores} workers: {call:8.3} s, {:.3} runs/s",
+            n as f64 / call
+        );
+    }
+}

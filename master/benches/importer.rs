@@ -1,0 +1,99 @@
+//! Cost of the FMI boundary: one communication step of the structure FMU through the importer
+//! (fmi2SetReal of a_g and f, fmi2DoStep, fmi2GetReal of the nine outputs) against the same step
+//! of the plain Rust `fmu_structure::Structure`. Needs build/fmus/srths_structure.fmu
+//! (`bash scripts/build-fmus`). Figures are per-thread CPU time (the machine is shared), best of
+//! three passes.
+
+use std::hint::black_box;
+
+use fmu_structure::{Structure, StructureParams};
+use srths::importer::Fmu;
+
+const H: f64 = 1.0 / 4096.0;
+const STEPS: usize = 1_000_000;
+
+/// CPU time consumed by the calling thread (s).
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; CLOCK_THREAD_CPUTIME_ID is supported on Linux.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// Best of three passes of `STEPS` calls of `step(n)`, in s per call.
+fn best_of_three(mut step: impl FnMut(usize)) -> f64 {
+    for n in 0..STEPS / 10 {
+        step(n);
+    }
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let start = thread_cpu_seconds();
+        for n in 0..STEPS {
+            step(n);
+        }
+        best = best.min((thread_cpu_seconds() - start) / STEPS as f64);
+    }
+    best
+}
+
+fn input(n: usize) -> f64 {
+    black_box((n & 1023) as f64 * 1e-3 - 0.5)
+}
+
+fn main() {
+    let dir = std::env::var_os("SRTHS_FMU_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/../build/fmus").into());
+    let path = dir.join("srths_structure.fmu");
+    let fmu = Fmu::open(&path).unwrap_or_else(|e| {
+        panic!("{e} (build the FMUs first: bash scripts/build-fmus)");
+    });
+    let inputs = [fmu.real_ref("a_g").unwrap(), fmu.real_ref("f").unwrap()];
+    let outputs: Vec<u32> = ["x", "v", "a"]
+        .iter()
+        .flat_map(|q| (1..=3).map(move |i| format!("{q}[{i}]")))
+        .map(|name| fmu.real_ref(&name).unwrap())
+        .collect();
+    let mut instance = fmu.instantiate("bench", false).unwrap();
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    let mut values = [0.0; 9];
+    let through_fmu = best_of_three(|n| {
+        instance.set_real(&inputs, &[input(n), 50.0]).unwrap();
+        instance.do_step(n as f64 * H, H).unwrap();
+        instance.get_real(&outputs, &mut values).unwrap();
+        black_box(&values);
+    });
+
+    let mut plain = Structure::new(&StructureParams::NOMINAL).unwrap();
+    let direct = best_of_three(|n| {
+        let a_g = input(n);
+        plain.step(a_g, 50.0, H);
+        let (x, v, a) = (
+            plain.displacements(),
+            plain.velocities(),
+            plain.accelerations(a_g, 50.0),
+        );
+        black_box((x, v, a));
+    });
+
+    println!(
+        "structure step through the importer (set 2, step, get 9): {:.1} ns",
+        through_fmu * 1e9
+    );
+    println!(
+        "same step of the plain Rust Structure:                     {:.1} ns",
+        direct * 1e9
+    );
+    println!(
+        "FMI boundary overhead: {:.1} ns per step ({:.2}x); at 4096 Hz that is {:.3} % of one core",
+        (through_fmu - direct) * 1e9,
+        through_fmu / direct,
+        (through_fmu - direct) * 4096.0 * 100.0
+    );
+}
