@@ -4,7 +4,7 @@
 use std::ffi::{CString, c_int, c_void};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
 use crate::description::ModelDescription;
 use crate::ffi::{
@@ -30,41 +30,52 @@ pub struct Fmu {
     pub md: ModelDescription,
 }
 
-/// Builds `srths-<name>-fmu` in release into the workspace's default target directory
-/// (`<workspace>/target`, as the CI and `scripts/build-fmus` do, whatever `CARGO_TARGET_DIR`
-/// says) and returns the path of `libsrths_<name>.so`. Cargo makes this a no-op when the
-/// binary is up to date, so the tests never run a stale binary.
+/// The FMUs of srths, by short name: package `srths-<name>-fmu`, binary `libsrths_<name>.so`.
+pub const FMUS: &[&str] = &["structure", "damper", "controller"];
+
+static BUILT: OnceLock<()> = OnceLock::new();
+
+/// Builds every FMU binary in release into the workspace's default target directory
+/// (`<workspace>/target`, whatever `CARGO_TARGET_DIR` says) with the same single cargo command
+/// as `scripts/build-fmus` (same packages, so the same feature resolution: after that script
+/// it is a no-op), once per process, and returns the path of `libsrths_<name>.so`. Running
+/// cargo every time means the tests never load a stale binary.
 pub fn build_binary(name: &str) -> PathBuf {
+    assert!(FMUS.contains(&name), "unknown FMU {name} (known: {FMUS:?})");
     let root = workspace_root();
     let target = root.join("target");
-    let so = target.join(format!("release/libsrths_{name}.so"));
-    let package = format!("srths-{name}-fmu");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let out = Command::new(&cargo)
-        .args(["build", "--release", "--quiet", "-p", &package])
-        .env("CARGO_TARGET_DIR", &target)
-        .current_dir(&root)
-        .output();
-    match out {
-        Ok(o) if o.status.success() => {}
-        Ok(o) => panic!(
-            "building the FMU binary failed: run `CARGO_TARGET_DIR={} cargo build --release -p \
-             {package}` in {} ({}):\n{}",
+    BUILT.get_or_init(|| {
+        let mut args = vec!["build".to_owned(), "--release".into(), "--quiet".into()];
+        for f in FMUS {
+            args.extend(["-p".to_owned(), format!("srths-{f}-fmu")]);
+        }
+        let command = format!(
+            "CARGO_TARGET_DIR={} cargo {}",
             target.display(),
+            args.join(" ")
+        );
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let out = Command::new(&cargo)
+            .args(&args)
+            .env("CARGO_TARGET_DIR", &target)
+            .current_dir(&root)
+            .output()
+            .unwrap_or_else(|e| {
+                panic!(
+                    "cannot run cargo ({e}); run `{command}` in {}",
+                    root.display()
+                )
+            });
+        assert!(
+            out.status.success(),
+            "building the FMU binaries failed ({}); run `{command}` in {}:\n{}",
+            out.status,
             root.display(),
-            o.status,
-            String::from_utf8_lossy(&o.stderr)
-        ),
-        Err(e) => panic!(
-            "cannot run cargo ({e}); build the FMU with `cargo build --release -p {package}` in {}",
-            root.display()
-        ),
-    }
-    assert!(
-        so.is_file(),
-        "{} missing after building {package}",
-        so.display()
-    );
+            String::from_utf8_lossy(&out.stderr)
+        );
+    });
+    let so = target.join(format!("release/libsrths_{name}.so"));
+    assert!(so.is_file(), "{} missing after the build", so.display());
     so
 }
 

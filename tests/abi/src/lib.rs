@@ -12,7 +12,7 @@ pub mod logger;
 
 pub use description::{ModelDescription, ScalarVariable, VarType};
 pub use ffi::{CallbackFunctions, Component, FmuState, Library};
-pub use fmu::{Fmu, Instance, Options, exported_symbols, fmu, workspace_root};
+pub use fmu::{FMUS, Fmu, Instance, Options, exported_symbols, fmu, workspace_root};
 pub use logger::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_one_error};
 
 /// Resident set size of this process in bytes (VmRSS of /proc/self/status).
