@@ -6,10 +6,6 @@ signals: exact equality (the difference reported is 0 or 1).
 
 import numpy as np
 
-#: The structure outputs compared in every test.
-STRUCTURE_OUTPUTS = ["x[1]", "x[2]", "x[3]", "v[1]", "v[2]", "v[3]", "a[1]", "a[2]", "a[3]"]
-
-
 def relative_differences(actual, expected, names, allow_zero=False) -> dict[str, float]:
     """max_k |actual_k - expected_k| / max_k |expected_k| for every Real signal in `names`,
     0 or 1 (equal or not) for Integer and Boolean ones.

@@ -1,10 +1,12 @@
-"""Session-wide cache of the simulation runs, so that each FMU is simulated once per master."""
+"""Session-wide cache of the simulation runs, so that each case is simulated once per master
+(and its Rust reference once per time grid)."""
 
 import numpy as np
 import pytest
 
 import runs
-from fmus import FMUS, fmu_path
+from fmus import Case, fmu_path
+from reference import run_reference
 
 #: Simulated window (s): the first 10 s of El Centro hold its strong motion (PGA at 2.12 s).
 DURATION = 10.0
@@ -14,34 +16,56 @@ LIBCOSIM_STEP_NS = 244_140
 
 
 class Runs:
-    """Lazily computed, cached runs by FMU name."""
+    """Lazily computed, cached runs by case and master."""
 
-    def __init__(self):
-        self._fmpy = {}
-        self._libcosim = {}
+    def __init__(self, workdir):
+        self._workdir = workdir
+        self._cache = {}
 
-    def fmpy(self, name):
-        """(times, inputs, fmpy result) at the FMU's default step over DURATION."""
-        if name not in self._fmpy:
-            fmu = fmu_path(name)
-            step = runs.default_step(fmu)
-            steps = round(DURATION / step)
-            times = step * np.arange(steps + 1)
-            inputs = FMUS[name](times)
-            self._fmpy[name] = (times, inputs, runs.fmpy_run(fmu, times, inputs))
-        return self._fmpy[name]
+    def _cached(self, key, compute):
+        if key not in self._cache:
+            self._cache[key] = compute()
+        return self._cache[key]
 
-    def libcosim(self, name):
-        """(times, inputs, libcosim result) at LIBCOSIM_STEP_NS over DURATION."""
-        if name not in self._libcosim:
-            fmu = fmu_path(name)
-            steps = int(DURATION * runs.NS) // LIBCOSIM_STEP_NS
-            times = runs.libcosim_times(LIBCOSIM_STEP_NS, steps)
-            inputs = FMUS[name](times)
-            self._libcosim[name] = (times, inputs, runs.libcosim_run(fmu, LIBCOSIM_STEP_NS, inputs))
-        return self._libcosim[name]
+    def fmpy_grid(self, case: Case):
+        """(times, inputs) at the FMU's default step over DURATION."""
+        def compute():
+            step = runs.default_step(fmu_path(case.fmu))
+            times = step * np.arange(round(DURATION / step) + 1)
+            return times, case.inputs(times)
+        return self._cached(("fmpy grid", case.id), compute)
+
+    def libcosim_grid(self, case: Case):
+        """(times, inputs) at libcosim's points k * LIBCOSIM_STEP_NS over DURATION."""
+        def compute():
+            times = runs.libcosim_times(LIBCOSIM_STEP_NS, int(DURATION * runs.NS) // LIBCOSIM_STEP_NS)
+            return times, case.inputs(times)
+        return self._cached(("libcosim grid", case.id), compute)
+
+    def fmpy(self, case: Case):
+        """(times, inputs, fmpy.simulate_fmu result) on the fmpy grid."""
+        def compute():
+            times, inputs = self.fmpy_grid(case)
+            return times, inputs, runs.fmpy_run(fmu_path(case.fmu), times, inputs)
+        return self._cached(("fmpy", case.id), compute)
+
+    def libcosim(self, case: Case):
+        """(times, inputs, libcosim result) on the libcosim grid."""
+        def compute():
+            times, inputs = self.libcosim_grid(case)
+            return times, inputs, runs.libcosim_run(fmu_path(case.fmu), LIBCOSIM_STEP_NS, inputs)
+        return self._cached(("libcosim", case.id), compute)
+
+    def reference(self, case: Case, grid: str):
+        """The in-process Rust run of the case on the "fmpy" or "libcosim" grid."""
+        def compute():
+            times, inputs = {"fmpy": self.fmpy_grid, "libcosim": self.libcosim_grid}[grid](case)
+            workdir = self._workdir / f"{case.id}-{grid}"
+            workdir.mkdir()
+            return run_reference(case.fmu, workdir, times, inputs)
+        return self._cached(("reference", grid, case.id), compute)
 
 
 @pytest.fixture(scope="session")
-def cached_runs():
-    return Runs()
+def cached_runs(tmp_path_factory):
+    return Runs(tmp_path_factory.mktemp("runs"))

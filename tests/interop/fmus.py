@@ -1,13 +1,18 @@
-"""The FMUs under test and where scripts/build-fmus puts them.
+"""The FMUs under test, where scripts/build-fmus puts them, and the simulation cases.
 
-Each FMU is one entry of `FMUS`: its modelIdentifier and the stimulus (`stimuli.py`) that drives
-its inputs in the simulation tests. Enable another FMU with its line once scripts/build-fmus
-packages it.
+`FMUS`: each FMU by modelIdentifier, with the cargo package and example of its in-process Rust
+reference run (`<crate>/examples/reference.rs`, see reference_runner.rs). `CASES`: the
+simulation cases, each an FMU under one stimulus (`stimuli.py`) with the check that the
+stimulus reaches what the case is there for (`exercised`, on the Rust reference run). The
+first case of an FMU is its default (the container test runs it).
 """
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
+import numpy as np
 import pytest
 
 import stimuli
@@ -15,11 +20,54 @@ import stimuli
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("SRTHS_FMU_DIR", ROOT / "build" / "fmus"))
 
+
+@dataclass(frozen=True)
+class Reference:
+    """The in-process Rust run of an FMU: cargo package and example name."""
+
+    crate: str
+    example: str
+
+
+#: modelIdentifier -> its Rust reference run.
 FMUS = {
-    "srths_structure": stimuli.structure_inputs,
-    "srths_damper": stimuli.damper_inputs,
-    "srths_controller": stimuli.controller_inputs,
+    "srths_structure": Reference("fmu-structure", "structure_reference"),
+    "srths_damper": Reference("fmu-damper", "damper_reference"),
+    "srths_controller": Reference("fmu-controller", "controller_reference"),
 }
+
+
+@dataclass(frozen=True)
+class Case:
+    """One FMU under one stimulus."""
+
+    fmu: str
+    name: str
+    #: times (s) -> input name -> values at those times.
+    inputs: Callable[[np.ndarray], dict[str, np.ndarray]]
+    #: (outputs of a run, the FMU's start values by name) -> what the stimulus failed to
+    #: exercise (empty when all was).
+    exercised: Callable[[dict[str, np.ndarray], dict[str, float]], list[str]]
+
+    @property
+    def id(self) -> str:
+        return f"{self.fmu}-{self.name}"
+
+
+CASES = [
+    Case("srths_structure", "elcentro", stimuli.structure_inputs, stimuli.structure_exercised),
+    Case("srths_damper", "command", stimuli.damper_inputs, stimuli.damper_exercised),
+    Case("srths_controller", "tracking", stimuli.controller_tracking_inputs,
+         stimuli.controller_tracking_exercised),
+    Case("srths_controller", "constrained", stimuli.controller_constrained_inputs,
+         stimuli.controller_constrained_exercised),
+]
+CASE_IDS = [case.id for case in CASES]
+
+
+def default_case(fmu: str) -> Case:
+    """The first case of `fmu`."""
+    return next(case for case in CASES if case.fmu == fmu)
 
 
 def fmu_path(name: str) -> Path:

@@ -20,6 +20,16 @@ def outputs_of(fmu: Path) -> list[tuple[str, str]]:
     return [(v.name, v.type) for v in md.modelVariables if v.causality == "output"]
 
 
+def start_values_of(fmu: Path) -> dict[str, float]:
+    """The start value of every variable of `fmu` that has one, by name (Real, Integer and
+    Boolean as float, int and bool)."""
+    md = read_model_description(str(fmu))
+    convert = {"Real": float, "Integer": int, "Enumeration": int,
+               "Boolean": lambda text: text in ("true", "1")}
+    return {v.name: convert[v.type](v.start) for v in md.modelVariables
+            if v.start is not None and v.type in convert}
+
+
 def default_step(fmu: Path) -> float:
     """The DefaultExperiment stepSize of `fmu` (s)."""
     md = read_model_description(str(fmu))
@@ -28,9 +38,10 @@ def default_step(fmu: Path) -> float:
     return float(step)
 
 
-def fmpy_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray]) -> np.ndarray:
+def fmpy_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray], start_values=None) -> np.ndarray:
     """fmpy.simulate_fmu from times[0] to times[-1], one communication step per sample (the
-    samples must be equally spaced), recording every output at every communication point.
+    samples must be equally spaced), recording every output at every communication point;
+    `start_values` (name -> value) are set before initialisation.
 
     fmpy's communication points are start + k * step; they must equal `times` to rounding
     (exactly when the step is a power of two)."""
@@ -44,6 +55,7 @@ def fmpy_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray]) -> np.
         output_interval=step,
         input=fmpy_signal(times, inputs),
         output=[name for name, _ in outputs_of(fmu)],
+        start_values=start_values or {},
     )
     assert result["time"].shape == times.shape, f"fmpy made {result.size - 1} steps, not {times.size - 1}"
     drift = np.max(np.abs(result["time"] - times))

@@ -1,7 +1,7 @@
 """Every FMU wrapped alone in an FMU container built by `fmucontainer` (fmu-manipulation-toolbox
 2.0) from a JSON description (explicit inputs and outputs under the FMU's own names, no
 auto-wiring, the FMU's default step as the container's internal step), then simulated by fmpy
-under the FMU's stimulus: the container builds without error, passes `fmpy validate`, and every
+under the FMU's default case (fmus.CASES): the container builds without error, passes `fmpy validate`, and every
 output matches the direct FMU to 1e-12 of its peak at every communication point.
 """
 
@@ -13,7 +13,7 @@ import pytest
 
 import runs
 from compare import assert_agree
-from fmus import FMUS, fmu_path
+from fmus import FMUS, default_case, fmu_path
 from tools import error_lines, run_tool
 
 
@@ -52,7 +52,7 @@ def _variables(fmu: Path):
 
 @pytest.mark.parametrize("name", list(FMUS))
 def test_container_matches_direct_fmu(cached_runs, tmp_path, name):
-    times, inputs, direct = cached_runs.fmpy(name)
+    times, inputs, direct = cached_runs.fmpy(default_case(name))
     container = build_container(fmu_path(name), tmp_path)
 
     from fmpy.validation import validate_fmu
