@@ -55,10 +55,12 @@ pub trait Subject<const N: usize, const M: usize> {
 pub fn main<S: Subject<N, M>, const N: usize, const M: usize>(
     build: impl FnOnce() -> Result<S, String>,
 ) -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args = std::env::args();
+    let program = args.next().unwrap_or_else(|| "reference".into());
+    let args: Vec<String> = args.collect();
     let [input, output] = args.as_slice() else {
         eprintln!(
-            "usage: <reference> <input.csv> <output.csv>  (input columns t [s], {})",
+            "usage: {program} <input.csv> <output.csv>  (input columns t [s], {})",
             S::INPUTS.join(", ")
         );
         return ExitCode::from(2);
