@@ -9,7 +9,7 @@ use std::ffi::{CStr, CString, c_char, c_int};
 use common::{
     COUNT_START, ECHO, FROZEN, HOLD, K, LABEL, Lag, MODE, SETTLED, STEPS, TAG, TAU, U, Y,
 };
-use srths_abi_tests::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_one_error};
+use srths_abi_tests::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_escaped, assert_one_error};
 use srths_fmi::abi::{self, CallbackFunctions, Component, FmuState};
 
 const OK: c_int = 0;
@@ -55,8 +55,11 @@ impl Host {
         }
     }
 
+    /// The messages so far, each checked to have reached the printf-style logger escaped.
     fn log(&self) -> Vec<LogRecord> {
-        self.env.take()
+        let log = self.env.take();
+        assert_escaped(&log);
+        log
     }
 
     /// setupExperiment(0) and enterInitializationMode.

@@ -6,7 +6,7 @@ use std::ffi::{CStr, c_char, c_int};
 use crate::description::VarType;
 use crate::ffi::{self, DISCARD, ERROR, FMI2_CS_FUNCTIONS, FmuState, OK};
 use crate::fmu::{Fmu, Instance, Options, exported_symbols, fmu};
-use crate::logger::{LogRecord, assert_one_error};
+use crate::logger::{LogRecord, assert_escaped, assert_one_error};
 
 /// What the generic checks need to know about an FMU beyond its model description.
 #[derive(Clone, Copy, Debug)]
@@ -526,6 +526,9 @@ pub fn null_pointers_are_rejected(case: &Case) {
             (x.fmi2SerializedFMUstateSize)(c, state, &mut size),
             "size",
         );
+        let mut small = vec![0u8; size - 1];
+        let s = (x.fmi2SerializeFMUstate)(c, state, small.as_mut_ptr().cast(), size - 1);
+        rejected(&inst, s, &["fmi2SerializeFMUstate", "buffer of"]);
         let s = (x.fmi2SerializeFMUstate)(c, state, std::ptr::null_mut(), size);
         rejected(
             &inst,
@@ -835,24 +838,6 @@ pub fn null_callbacks_and_resource_locations_work(case: &Case) {
         assert_eq!(inst.do_step(0.0, case.h()), ERROR);
         let log = inst.take_log();
         assert_eq!(log.is_empty(), !opts.logger, "{opts:?}: {log:#?}");
-    }
-}
-
-/// Every record: the format has only `%%` escapes and vsnprintf gives back the text with
-/// single `%`.
-fn assert_escaped(log: &[LogRecord]) {
-    for r in log {
-        let format = r.format.as_deref().expect("a message");
-        let mut rest = format;
-        while let Some(i) = rest.find('%') {
-            assert!(rest[i..].starts_with("%%"), "unescaped % in {format:?}");
-            rest = &rest[i + 2..];
-        }
-        assert_eq!(
-            r.text.as_deref(),
-            Some(format.replace("%%", "%").as_str()),
-            "{r:?}"
-        );
     }
 }
 

@@ -229,9 +229,12 @@ impl<'a> Instance<'a> {
         &self.fmu.lib.fmi
     }
 
-    /// Takes the messages logged so far.
+    /// Takes the messages logged so far; asserts that each one reached the printf-style
+    /// logger with every `%` escaped (so the text printed is the text meant).
     pub fn take_log(&self) -> Vec<LogRecord> {
-        self.env.take()
+        let log = self.env.take();
+        crate::logger::assert_escaped(&log);
+        log
     }
 
     /// The value reference of a variable, by name.

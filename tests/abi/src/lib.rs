@@ -13,7 +13,7 @@ pub mod logger;
 pub use description::{ModelDescription, ScalarVariable, VarType};
 pub use ffi::{CallbackFunctions, Component, FmuState, Library};
 pub use fmu::{FMUS, Fmu, Instance, Options, exported_symbols, fmu, workspace_root};
-pub use logger::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_one_error};
+pub use logger::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_escaped, assert_one_error};
 
 /// Resident set size of this process in bytes (VmRSS of /proc/self/status).
 pub fn resident_bytes() -> u64 {

@@ -127,3 +127,21 @@ pub fn assert_one_error(log: &[LogRecord], needles: &[&str]) -> String {
     }
     e.text().to_owned()
 }
+
+/// Every record: the format has only `%%` escapes and vsnprintf gives back the text with
+/// single `%`.
+pub fn assert_escaped(log: &[LogRecord]) {
+    for r in log {
+        let format = r.format.as_deref().expect("a message");
+        let mut rest = format;
+        while let Some(i) = rest.find('%') {
+            assert!(rest[i..].starts_with("%%"), "unescaped % in {format:?}");
+            rest = &rest[i + 2..];
+        }
+        assert_eq!(
+            r.text.as_deref(),
+            Some(format.replace("%%", "%").as_str()),
+            "{r:?}"
+        );
+    }
+}
