@@ -59,3 +59,28 @@ fn loading_a_library_without_the_fmi_functions_names_them() {
         "{err}"
     );
 }
+
+#[test]
+fn the_symbol_reader_lists_defined_dynamic_symbols_only() {
+    // The C library this process has mapped: it defines malloc and printf, and its only
+    // undefined dynamic symbols (from the dynamic loader) must not be listed.
+    let maps = std::fs::read_to_string("/proc/self/maps").expect("/proc/self/maps");
+    let libc = maps
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(5))
+        .find(|p| p.contains("/libc.so"))
+        .expect("libc is mapped");
+    let names = srths_abi_tests::exported_symbols(Path::new(libc)).expect("read libc");
+    for defined in ["malloc", "printf", "vsnprintf", "dlopen"] {
+        assert!(
+            names.iter().any(|n| n == defined),
+            "{defined} missing from {libc}"
+        );
+    }
+    for undefined in ["__libc_stack_end", "__tls_get_addr"] {
+        assert!(
+            !names.iter().any(|n| n == undefined),
+            "{undefined} is not defined by libc"
+        );
+    }
+}
