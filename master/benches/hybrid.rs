@@ -4,6 +4,7 @@
 //! - the same Jacobi loop driven from Python by fmpy, per step, over the Rust master (target
 //!   >= 50x; needs the venv of scripts/venv, or $SRTHS_PYTHON);
 //! - campaign throughput on 1 and 2 workers and the parallel efficiency (target >= 1.8x).
+//!
 //! Needs the FMUs (`bash scripts/build-fmus`). Times are the best of `REPEATS` (shared machine).
 //! Environment: SRTHS_BENCH_SAMPLES (campaign runs per measurement, default 8).
 

@@ -263,8 +263,8 @@ pub(crate) mod tests {
         let s = c.run(9, 1.0).unwrap();
         assert_eq!(s.time.len(), 10);
         let b = s.column("b").unwrap();
-        for k in 2..10 {
-            assert_eq!(b[k], 2.0 * ((k - 2) * (k - 2)) as f64);
+        for (k, bk) in b.iter().enumerate().skip(2) {
+            assert_eq!(*bk, 2.0 * ((k - 2) * (k - 2)) as f64);
         }
         assert_eq!(&b[..2], &[0.0, 0.0]);
     }

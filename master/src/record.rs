@@ -160,12 +160,10 @@ pub fn parse_text(name: &str, text: &str, units: AccelUnit, column: usize) -> Re
         }
         let t = parse_number(name, line_no, tokens[0], "time")?;
         let a = parse_number(name, line_no, tokens[column], "acceleration")?;
-        if let Some(&prev) = time.last() {
-            if t <= prev {
-                bail!(
-                    "record {name}, line {line_no}: time {t} s does not increase (previous {prev} s)"
-                );
-            }
+        if let Some(&prev) = time.last()
+            && t <= prev
+        {
+            bail!("record {name}, line {line_no}: time {t} s does not increase (previous {prev} s)");
         }
         time.push(t);
         accel.push(a * units.to_si());
