@@ -44,6 +44,43 @@ fn input(n: usize) -> f64 {
     black_box((n & 1023) as f64 * 1e-3 - 0.5)
 }
 
+/// set 2 / step / get 3 through the importer on the hand-written C test FMU
+/// (csrc/test_fmu/integrator.c, whose functions do almost nothing): the importer's own floor.
+fn importer_floor() -> f64 {
+    use std::io::Write;
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("integrator.fmu");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+    let options = zip::write::SimpleFileOptions::default();
+    zip.start_file("modelDescription.xml", options).unwrap();
+    zip.write_all(
+        br#"<fmiModelDescription fmiVersion="2.0" modelName="integrator" guid="{8c4e810f-3df3-4a00-8276-176fa3c9f000}">
+  <CoSimulation modelIdentifier="integrator"/>
+  <ModelVariables>
+    <ScalarVariable name="k" valueReference="10" causality="parameter" variability="tunable"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="20" causality="input"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="x" valueReference="30" causality="output"><Real/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>"#,
+    )
+    .unwrap();
+    let binary = std::path::Path::new(env!("SRTHS_IMPORTER_TEST_BINARIES")).join("integrator.so");
+    zip.start_file("binaries/linux64/integrator.so", options)
+        .unwrap();
+    zip.write_all(&std::fs::read(binary).unwrap()).unwrap();
+    zip.finish().unwrap();
+    let fmu = Fmu::open(&path).unwrap();
+    let refs = ["k", "u", "x"].map(|name| fmu.real_ref(name).unwrap());
+    let mut instance = fmu.instantiate("floor", false).unwrap();
+    let mut values = [0.0; 3];
+    best_of_three(|n| {
+        instance.set_real(&refs[..2], &[1.0, input(n)]).unwrap();
+        instance.do_step(n as f64 * H, H).unwrap();
+        instance.get_real(&refs, &mut values).unwrap();
+        black_box(&values);
+    })
+}
+
 fn main() {
     let dir = std::env::var_os("SRTHS_FMU_DIR")
         .map(std::path::PathBuf::from)
@@ -63,9 +100,12 @@ fn main() {
     instance.enter_initialization_mode().unwrap();
     instance.exit_initialization_mode().unwrap();
     let mut values = [0.0; 9];
+    // The FMU checks that each step starts where the last ended: count steps across passes.
+    let mut done = 0u64;
     let through_fmu = best_of_three(|n| {
         instance.set_real(&inputs, &[input(n), 50.0]).unwrap();
-        instance.do_step(n as f64 * H, H).unwrap();
+        instance.do_step(done as f64 * H, H).unwrap();
+        done += 1;
         instance.get_real(&outputs, &mut values).unwrap();
         black_box(&values);
     });
@@ -89,6 +129,10 @@ fn main() {
     println!(
         "same step of the plain Rust Structure:                     {:.1} ns",
         direct * 1e9
+    );
+    println!(
+        "importer floor (C test FMU, set 2, step, get 3):          {:.1} ns",
+        importer_floor() * 1e9
     );
     println!(
         "FMI boundary overhead: {:.1} ns per step ({:.2}x); at 4096 Hz that is {:.3} % of one core",
