@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-ELCENTRO = Path("/work/shared/data/elcentro_1940_s00e.txt")
+#: The test record, in the project's shared data beside the repository (never copied into it).
+ELCENTRO = Path(__file__).resolve().parents[3] / "shared" / "data" / "elcentro_1940_s00e.txt"
 #: Sampling interval of the El Centro record (s).
 ELCENTRO_DT = 0.02
 #: Intensity the benchmark applies to the record (MODEL.md section 4).
