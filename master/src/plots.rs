@@ -174,6 +174,25 @@ pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
         .fold(0, |b, (k, v)| if v.abs() > x1[b].abs() { k } else { b });
     let tp = t[k_peak];
     let zoom = ((tp - 1.0).max(0.0), (tp + 1.0).min(end));
+    let tracking = |file_stem, title, window| Figure {
+        file_stem,
+        title,
+        y_label: "displacement (mm)",
+        scale: 1e3,
+        curves: vec![
+            Curve {
+                label: "target x1",
+                y: x1,
+                color: BLACK,
+            },
+            Curve {
+                label: "measured x_m",
+                y: xm,
+                color: RED,
+            },
+        ],
+        window,
+    };
     let figures = [
         Figure {
             file_stem: "fig4_ground_motion",
@@ -199,48 +218,65 @@ pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
             }],
             window: (0.0, end),
         },
-        Figure {
-            file_stem: "fig7_tracking",
-            title: "Fig. 7: tracking, target x1 vs measured x_m",
-            y_label: "displacement (mm)",
-            scale: 1e3,
-            curves: vec![
-                Curve {
-                    label: "target x1",
-                    y: x1,
-                    color: BLACK,
-                },
-                Curve {
-                    label: "measured x_m",
-                    y: xm,
-                    color: RED,
-                },
-            ],
-            window: (0.0, end),
-        },
-        Figure {
-            file_stem: "fig7_tracking_zoom",
-            title: "Fig. 7 (zoom on the peak): target x1 vs measured x_m",
-            y_label: "displacement (mm)",
-            scale: 1e3,
-            curves: vec![
-                Curve {
-                    label: "target x1",
-                    y: x1,
-                    color: BLACK,
-                },
-                Curve {
-                    label: "measured x_m",
-                    y: xm,
-                    color: RED,
-                },
-            ],
-            window: zoom,
-        },
+        tracking(
+            "fig7_tracking",
+            "Fig. 7: tracking, target x1 vs measured x_m",
+            (0.0, end),
+        ),
+        tracking(
+            "fig7_tracking_zoom",
+            "Fig. 7 (zoom on the peak): target x1 vs measured x_m",
+            zoom,
+        ),
     ];
     let mut files = Vec::new();
     for f in &figures {
         files.extend(write_both(dir, t, f)?);
     }
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wiring::{FORCE, MEASURED, TARGET};
+
+    #[test]
+    fn figures_are_written_as_png_and_svg() {
+        let n = 20_000;
+        let time: Vec<f64> = (0..n).map(|k| k as f64 / 4096.0).collect();
+        let wave = |phase: f64| -> Vec<f64> {
+            time.iter()
+                .map(|t| 1e-3 * (2.0 * std::f64::consts::PI * 3.6 * t + phase).sin())
+                .collect()
+        };
+        let series = Series {
+            names: vec!["a_g_m_s2", TARGET, MEASURED, FORCE],
+            columns: vec![wave(0.0), wave(0.1), wave(0.2), wave(0.3)],
+            time,
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let files = run_figures(&series, dir.path()).unwrap();
+        assert_eq!(files.len(), 8);
+        for f in &files {
+            let bytes = std::fs::read(f).unwrap();
+            if f.extension().unwrap() == "png" {
+                assert_eq!(&bytes[1..4], b"PNG", "{}", f.display());
+            } else {
+                let text = String::from_utf8(bytes).unwrap();
+                assert!(
+                    text.contains("<svg") && text.contains("Fig."),
+                    "{}",
+                    f.display()
+                );
+                // The envelope keeps long curves to at most MAX_POINTS points.
+                assert!(
+                    text.len() < 2_000_000,
+                    "{}: {} bytes",
+                    f.display(),
+                    text.len()
+                );
+            }
+        }
+    }
 }

@@ -8,24 +8,10 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The header, exactly: inputs in SI (m, m, kg, 1, N.s/m, N), QoIs in m and N, J1 in s,
-/// J2 and J3 in %, status `ok` or `failed`, error the reason of a failure.
-pub const HEADER: [&str; 14] = [
-    "sample",
-    "L_b",
-    "L_c",
-    "M",
-    "Z",
-    "K_xa",
-    "K_wa",
-    "qoi_mean_abs_x1",
-    "qoi_mean_abs_f",
-    "J1",
-    "J2",
-    "J3",
-    "status",
-    "error",
-];
+/// The header, exactly (defined once, by the reader in `srths_uq::results`): inputs in SI (m, m,
+/// kg, 1, N.s/m, N), QoIs in m and N, J1 in s, J2 and J3 in %, status `ok` or `failed`, error
+/// the reason of a failure.
+pub use srths_uq::results::HEADER;
 
 /// The result of one run for the CSV.
 #[derive(Clone, Debug, PartialEq)]
