@@ -23,17 +23,35 @@ use std::time::Instant;
 
 const REPEATS: usize = 3;
 
-fn best_run(backend: &dyn Backend, e: &Excitation) -> f64 {
-    (0..REPEATS)
-        .map(|_| {
-            nominal_run(backend, e, CAMPAIGN_PROBES)
-                .expect("nominal run")
-                .wall_time_s
-        })
-        .fold(f64::INFINITY, f64::min)
+/// CPU time (s) of the calling thread, or of the whole process: on a shared machine the wall
+/// time includes waiting for the cores, the CPU time does not.
+fn cpu_time(clock: libc::clockid_t) -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: ts is a valid timespec for clock_gettime to fill.
+    unsafe { libc::clock_gettime(clock, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
-fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<f64, String> {
+/// Best (wall, thread CPU) time of a nominal run.
+fn best_run(backend: &dyn Backend, e: &Excitation) -> (f64, f64) {
+    (0..REPEATS)
+        .map(|_| {
+            let c0 = cpu_time(libc::CLOCK_THREAD_CPUTIME_ID);
+            let wall = nominal_run(backend, e, CAMPAIGN_PROBES)
+                .expect("nominal run")
+                .wall_time_s;
+            (wall, cpu_time(libc::CLOCK_THREAD_CPUTIME_ID) - c0)
+        })
+        .fold((f64::INFINITY, f64::INFINITY), |a, b| {
+            (a.0.min(b.0), a.1.min(b.1))
+        })
+}
+
+/// Best (wall, CPU) seconds per step of the fmpy-driven loop.
+fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<(f64, f64), String> {
     let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
     let python = std::env::var_os("SRTHS_PYTHON")
         .map(PathBuf::from)
@@ -45,7 +63,7 @@ fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<f64, String> {
     let series = dir.path().join("series.csv");
     let out = nominal_run(&RustBackend, e_short, RUN_PROBES).map_err(|e| format!("{e:#}"))?;
     write_series_csv(&series, &out.series).map_err(|e| format!("{e:#}"))?;
-    let mut best = f64::INFINITY;
+    let mut best = (f64::INFINITY, f64::INFINITY);
     for _ in 0..REPEATS.min(2) {
         let o = Command::new(&python)
             .arg(root.join("tests/master/fmpy_coupling.py"))
@@ -60,13 +78,15 @@ fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<f64, String> {
             return Err(String::from_utf8_lossy(&o.stderr).into_owned());
         }
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).map_err(|e| e.to_string())?;
-        let per_step = v["wall_time_s"].as_f64().unwrap() / v["steps"].as_f64().unwrap();
-        best = best.min(per_step);
+        let steps = v["steps"].as_f64().unwrap();
+        best.0 = best.0.min(v["wall_time_s"].as_f64().unwrap() / steps);
+        best.1 = best.1.min(v["cpu_time_s"].as_f64().unwrap() / steps);
     }
     Ok(best)
 }
 
-fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: usize) -> f64 {
+/// Best (wall, process CPU) time of a campaign.
+fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: usize) -> (f64, f64) {
     (0..REPEATS.min(2))
         .map(|_| {
             let dir = tempfile::tempdir().unwrap();
@@ -80,11 +100,17 @@ fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: us
                 progress: false,
             };
             let start = Instant::now();
+            let c0 = cpu_time(libc::CLOCK_PROCESS_CPUTIME_ID);
             let s = run_campaign(backend, &spec, dir.path()).expect("campaign");
             assert_eq!(s.n_failed, 0);
-            start.elapsed().as_secs_f64()
+            (
+                start.elapsed().as_secs_f64(),
+                cpu_time(libc::CLOCK_PROCESS_CPUTIME_ID) - c0,
+            )
         })
-        .fold(f64::INFINITY, f64::min)
+        .fold((f64::INFINITY, f64::INFINITY), |a, b| {
+            (a.0.min(b.0), a.1.min(b.1))
+        })
 }
 
 fn main() {
@@ -96,21 +122,28 @@ fn main() {
     let sim = full.duration();
     let steps = full.n_steps() as f64;
 
-    let t_fmu = best_run(&fmus, &full);
-    let t_rust = best_run(&RustBackend, &full);
-    println!("hybrid master benchmark (best of {REPEATS}; {steps} steps, {sim:.2} s simulated)");
+    let (t_fmu, cpu_fmu) = best_run(&fmus, &full);
+    let (t_rust, cpu_rust) = best_run(&RustBackend, &full);
     println!(
-        "  nominal run through the FMUs : {t_fmu:8.3} s wall, {:7.1}x faster than real time (target >= 100x), {:.2} us/step",
+        "hybrid master benchmark (best of {REPEATS}; {steps} steps, {sim:.2} s simulated; load average {})",
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
+    );
+    println!(
+        "  nominal run through the FMUs : {t_fmu:8.3} s wall, {:7.1}x faster than real time (target >= 100x); CPU {cpu_fmu:.3} s, {:.1}x",
         sim / t_fmu,
-        t_fmu / steps * 1e6
+        sim / cpu_fmu
     );
     println!(
-        "  same coupling in-process     : {t_rust:8.3} s wall, {:7.1}x faster than real time",
-        sim / t_rust
+        "  same coupling in-process     : {t_rust:8.3} s wall, {:7.1}x faster than real time; CPU {cpu_rust:.3} s, {:.1}x",
+        sim / t_rust,
+        sim / cpu_rust
     );
     println!(
-        "  FMI overhead (FMU / in-process): {:.3} (target <= 1.1)",
-        t_fmu / t_rust
+        "  FMI overhead (FMU / in-process): {:.3} wall, {:.3} CPU (target <= 1.1)",
+        t_fmu / t_rust,
+        cpu_fmu / cpu_rust
     );
 
     let short = Excitation::new(
@@ -123,11 +156,15 @@ fn main() {
     )
     .unwrap();
     match fmpy_seconds_per_step(&short) {
-        Ok(py) => println!(
-            "  fmpy-driven loop             : {:8.2} us/step ({} steps); Rust master {:.1}x faster (target >= 50x)",
+        Ok((py, py_cpu)) => println!(
+            "  fmpy-driven loop             : {:8.2} us/step wall, {:.2} CPU ({} steps); Rust master {:.2} wall, {:.2} CPU: {:.1}x faster wall, {:.1}x CPU (target >= 50x)",
             py * 1e6,
+            py_cpu * 1e6,
             short.n_steps(),
-            py / (t_fmu / steps)
+            t_fmu / steps * 1e6,
+            cpu_fmu / steps * 1e6,
+            py / (t_fmu / steps),
+            py_cpu / (cpu_fmu / steps)
         ),
         Err(e) => println!("  fmpy-driven loop             : not measured: {e}"),
     }
@@ -136,26 +173,24 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(8);
-    let c1 = campaign_seconds(&fmus, &full, n, 1);
-    let c2 = campaign_seconds(&fmus, &full, n, 2);
+    let (c1, cpu1) = campaign_seconds(&fmus, &full, n, 1);
+    let (c2, cpu2) = campaign_seconds(&fmus, &full, n, 2);
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
     println!(
-        "  campaign, {n} full runs, 1 worker : {c1:8.3} s, {:.3} runs/s",
+        "  campaign, {n} full runs, 1 worker : {c1:8.3} s wall, {:.3} runs/s; CPU {cpu1:.2} s",
         n as f64 / c1
     );
     println!(
-        "  campaign, {n} full runs, 2 workers: {c2:8.3} s, {:.3} runs/s; speed-up {:.2}x (target >= 1.8x), parallel efficiency {:.0} % ({cores} cores visible)",
+        "  campaign, {n} full runs, 2 workers: {c2:8.3} s wall, {:.3} runs/s; CPU {cpu2:.2} s; speed-up {:.2}x (target >= 1.8x), parallel efficiency {:.0} % ({cores} cores visible)",
         n as f64 / c2,
         c1 / c2,
         50.0 * c1 / c2
     );
-    if cores > 2 {
-        let call = campaign_seconds(&fmus, &full, n, cores);
-        println!(
-            "  campaign, {n} full runs, {cores} workers: {call:8.3} s, {:.3} runs/s",
-            n as f64 / call
-        );
-    }
+    println!(
+        "    (CPU per run: {:.3} s on 1 worker, {:.3} s on 2: the work does not grow with the workers; the wall-time speed-up needs 2 idle cores)",
+        cpu1 / n as f64,
+        cpu2 / n as f64
+    );
 }

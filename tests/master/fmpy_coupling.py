@@ -4,7 +4,7 @@ output, set every input, then step every FMU from t_k to t_k + h.
 
 As a script it times the loop for the benchmark (`srths` master/benches/hybrid.rs):
     python fmpy_coupling.py --fmu-dir build/fmus --series series.csv --time
-prints one JSON line {"steps": n, "wall_time_s": s} for the ground motion in series.csv.
+prints one JSON line {"steps": n, "wall_time_s": s, "cpu_time_s": s} for the ground motion in series.csv.
 """
 
 import argparse
@@ -120,10 +120,10 @@ def main():
     a = p.parse_args()
     s = read_series(a.series)
     step = s["t_s"][1] - s["t_s"][0]
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     run(a.fmu_dir, s["a_g_m_s2"], step)
-    wall = time.perf_counter() - start
-    print(json.dumps({"steps": len(s["t_s"]) - 1, "wall_time_s": wall}))
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    print(json.dumps({"steps": len(s["t_s"]) - 1, "wall_time_s": wall, "cpu_time_s": cpu}))
 
 
 if __name__ == "__main__":
