@@ -163,7 +163,9 @@ pub fn parse_text(name: &str, text: &str, units: AccelUnit, column: usize) -> Re
         if let Some(&prev) = time.last()
             && t <= prev
         {
-            bail!("record {name}, line {line_no}: time {t} s does not increase (previous {prev} s)");
+            bail!(
+                "record {name}, line {line_no}: time {t} s does not increase (previous {prev} s)"
+            );
         }
         time.push(t);
         accel.push(a * units.to_si());
