@@ -130,7 +130,7 @@ pub struct KrigingOptions {
     /// correlation matrix is not positive definite, up to `max_nugget`.
     pub nugget: f64,
     pub max_nugget: f64,
-    /// Differential evolution: population size (0: 3 x dims, at least 15) and generations.
+    /// Differential evolution: population size (0: 2 x dims, at least 12) and generations.
     pub population: usize,
     pub generations: usize,
     /// BFGS iterations of each local refinement, and how many of the best DE points start one.
@@ -157,8 +157,8 @@ impl Default for KrigingOptions {
             nugget: 1e-10,
             max_nugget: 1e-4,
             population: 0,
-            generations: 10,
-            local_iterations: 100,
+            generations: 5,
+            local_iterations: 60,
             local_starts: 2,
             seed: 20_240_501,
         }
@@ -178,6 +178,10 @@ pub struct KrigingData {
     pub scale: Vec<f64>,
     /// Coordinate differences of all pairs j < i (row-major by pair, then input).
     diffs: Vec<f64>,
+    /// The same differences input by input (`diffs_by_input[k * pairs + pair]`).
+    diffs_by_input: Vec<f64>,
+    /// [F | y] (n x (p + 1)).
+    fy: DMatrix<f64>,
 }
 
 impl KrigingData {
@@ -220,7 +224,7 @@ impl KrigingData {
         for k in 0..d {
             let m = x.iter().map(|r| r[k]).sum::<f64>() / n as f64;
             let v = x.iter().map(|r| (r[k] - m).powi(2)).sum::<f64>() / (n as f64 - 1.0);
-            if !(v > 0.0) {
+            if v.is_nan() || v <= 0.0 {
                 return Err(format!(
                     "kriging: input {k} is constant over the training set"
                 ));
@@ -229,7 +233,7 @@ impl KrigingData {
             scale[k] = v.sqrt();
         }
         if let Some((s0, s1)) = given {
-            if s0.len() != d || s1.len() != d || s1.iter().any(|v| !(*v > 0.0)) {
+            if s0.len() != d || s1.len() != d || s1.iter().any(|v| v.is_nan() || *v <= 0.0) {
                 return Err("kriging: invalid standardisation".into());
             }
             shift.copy_from_slice(s0);
@@ -257,7 +261,17 @@ impl KrigingData {
                 diffs.extend(xs[i].iter().zip(&xs[j]).map(|(a, b)| a - b));
             }
         }
+        let pairs = n * (n - 1) / 2;
+        let diffs_by_input = (0..d)
+            .flat_map(|k| (0..pairs).map(move |q| (q, k)))
+            .map(|(q, k)| diffs[q * d + k])
+            .collect();
+        let mut fy = DMatrix::zeros(n, p + 1);
+        fy.columns_mut(0, p).copy_from(&f);
+        fy.column_mut(p).copy_from(&DVector::from_column_slice(y));
         Ok(KrigingData {
+            diffs_by_input,
+            fy,
             diffs,
             x: xs,
             y: DVector::from_column_slice(y),
@@ -271,19 +285,49 @@ impl KrigingData {
         self.shift.len()
     }
 
-    /// Correlation matrix plus nugget on the diagonal.
+    /// Correlation matrix plus nugget on the diagonal (vectorised over the pairs).
     pub fn correlation_matrix(&self, kernel: &Kernel, theta: &[f64], nugget: f64) -> DMatrix<f64> {
         let n = self.x.len();
-        let d = self.dims();
-        let inv: Vec<f64> = theta.iter().map(|t| 1.0 / t).collect();
+        let pairs = n * (n - 1) / 2;
+        let (c, five) = match kernel.family {
+            MaternFamily::Matern52 => (5f64.sqrt(), true),
+            MaternFamily::Matern32 => (3f64.sqrt(), false),
+        };
+        let mut acc = vec![0.0; pairs];
+        let mut poly = vec![1.0; pairs];
+        for (k, t) in theta.iter().enumerate() {
+            let col = &self.diffs_by_input[k * pairs..(k + 1) * pairs];
+            match kernel.anisotropy {
+                Anisotropy::Separable => {
+                    let ck = c / t;
+                    for ((a, p), &dk) in acc.iter_mut().zip(poly.iter_mut()).zip(col) {
+                        let s = dk.abs() * ck;
+                        *p *= if five {
+                            1.0 + s + s * s * (1.0 / 3.0)
+                        } else {
+                            1.0 + s
+                        };
+                        *a += s;
+                    }
+                }
+                Anisotropy::Ellipsoidal => {
+                    let ik = 1.0 / (t * t);
+                    for (a, &dk) in acc.iter_mut().zip(col) {
+                        *a += dk * dk * ik;
+                    }
+                }
+            }
+        }
         let mut r = DMatrix::zeros(n, n);
-        let mut k = 0;
+        let mut q = 0;
         for i in 0..n {
             r[(i, i)] = 1.0 + nugget;
             for j in 0..i {
-                let v =
-                    kernel.correlation_scaled(self.diffs[k * d..(k + 1) * d].iter().copied(), &inv);
-                k += 1;
+                let v = match kernel.anisotropy {
+                    Anisotropy::Separable => poly[q] * (-acc[q]).exp(),
+                    Anisotropy::Ellipsoidal => kernel.matern(acc[q].sqrt()),
+                };
+                q += 1;
                 r[(i, j)] = v;
                 r[(j, i)] = v;
             }
@@ -327,14 +371,21 @@ fn gls(
         }
     };
     let l = chol.l_dirty();
-    let ft = l.solve_lower_triangular(&data.f)?;
-    let yt = l.solve_lower_triangular(&data.y)?;
-    let qr = ft.clone().qr();
-    let qty = qr.q().transpose() * &yt;
-    let beta = qr.r().solve_upper_triangular(&qty)?;
-    let resid = &yt - &ft * &beta;
+    // [F~ | y~] = L^-1 [F | y] in one triangular solve, then GLS by the normal equations of
+    // the whitened trend (p x p, well conditioned for a trend in standardised inputs)
+    let mut fy = data.fy.clone();
+    if !l.solve_lower_triangular_mut(&mut fy) {
+        return None;
+    }
+    let p = data.f.ncols();
+    let ft = fy.columns(0, p);
+    let yt = fy.column(p);
+    let gram = ft.tr_mul(&ft);
+    let rhs = ft.tr_mul(&yt);
+    let beta = gram.cholesky()?.solve(&rhs);
+    let resid = yt - ft * &beta;
     let sigma2 = resid.norm_squared() / n as f64;
-    if !(sigma2 > 0.0) || !sigma2.is_finite() {
+    if sigma2.is_nan() || sigma2 <= 0.0 || !sigma2.is_finite() {
         return None;
     }
     let logdet: f64 = (0..n).map(|i| l[(i, i)].ln()).sum::<f64>() * 2.0;
@@ -479,6 +530,7 @@ fn bfgs_local(
     for (k, row) in h.iter_mut().enumerate() {
         row[k] = 1.0;
     }
+    let mut first_step = true;
     for _ in 0..opts.local_iterations {
         let mut p: Vec<f64> = (0..d)
             .map(|i| -(0..d).map(|j| h[i][j] * g[j]).sum::<f64>())
@@ -515,6 +567,15 @@ fn bfgs_local(
         f = fn_;
         g = gn;
         if sy > 1e-12 {
+            if first_step {
+                // Shanno-Phua scaling of the initial inverse Hessian
+                let yy: f64 = yv.iter().map(|v| v * v).sum();
+                for (i, row) in h.iter_mut().enumerate() {
+                    row.iter_mut().for_each(|v| *v = 0.0);
+                    row[i] = sy / yy;
+                }
+                first_step = false;
+            }
             // H <- (I - rho s y^T) H (I - rho y s^T) + rho s s^T
             let rho = 1.0 / sy;
             let hy: Vec<f64> = (0..d)
@@ -529,7 +590,7 @@ fn bfgs_local(
             }
         }
         let gmax = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if gmax < 1e-7 || df.abs() < 1e-11 * f.abs().max(1.0) {
+        if gmax < 1e-4 || df.abs() < 1e-8 * f.abs().max(1.0) {
             break;
         }
     }
@@ -667,7 +728,7 @@ pub fn optimise_theta(
         }
     };
     let pop = if opts.population == 0 {
-        (3 * d).max(15)
+        (2 * d).max(12)
     } else {
         opts.population
     };

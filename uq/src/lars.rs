@@ -65,7 +65,7 @@ impl<'a> IncrementalOls<'a> {
             }
         }
         let rho = dot(&v, &v).sqrt();
-        if !(rho > 1e-10 * norm0.max(1e-300)) {
+        if rho.is_nan() || rho <= 1e-10 * norm0.max(1e-300) {
             return false;
         }
         rcol[k] = rho;
@@ -81,9 +81,9 @@ impl<'a> IncrementalOls<'a> {
         newcol[k] = 1.0 / rho;
         self.trace_ginv += dot(&newcol, &newcol);
         let qty = dot(&v, self.y);
-        for i in 0..self.n {
-            self.fitted[i] += v[i] * qty;
-            self.leverage[i] += v[i] * v[i];
+        for ((f, l), vi) in self.fitted.iter_mut().zip(self.leverage.iter_mut()).zip(&v) {
+            *f += vi * qty;
+            *l += vi * vi;
         }
         self.q.push(v);
         self.rinv.push(newcol);
@@ -199,7 +199,7 @@ pub fn hybrid_lars(
     }
     let ymean = y.iter().sum::<f64>() / n as f64;
     let var_y = y.iter().map(|v| (v - ymean).powi(2)).sum::<f64>() / (n as f64 - 1.0);
-    if !(var_y > 0.0) || !var_y.is_finite() {
+    if var_y.is_nan() || var_y <= 0.0 || !var_y.is_finite() {
         return Err("lars: the responses have no (finite) variance".into());
     }
     // columns 1..p, centred and normalised
@@ -282,7 +282,7 @@ pub fn hybrid_lars(
         let s: Vec<f64> = active.iter().map(|&a| c[a].signum()).collect();
         let z = chol_solve(&chol, &s);
         let sz = dot(&s, &z);
-        if !(sz > 0.0) {
+        if sz.is_nan() || sz <= 0.0 {
             break;
         }
         let aa = 1.0 / sz.sqrt();

@@ -56,6 +56,9 @@ pub struct SobolMc {
     pub evaluations: usize,
 }
 
+/// Point estimates of one (bootstrap) replicate: first-order, total, second-order.
+type Replicate = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 struct Outputs {
     a: Vec<f64>,
     b: Vec<f64>,
@@ -64,7 +67,7 @@ struct Outputs {
 }
 
 /// Point estimates from the outputs restricted to rows `rows`.
-fn estimate(o: &Outputs, rows: &[usize], second: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+fn estimate(o: &Outputs, rows: &[usize], second: bool) -> Replicate {
     let n = rows.len() as f64;
     let d = o.ab.len();
     let mean = rows.iter().map(|&r| o.a[r] + o.b[r]).sum::<f64>() / (2.0 * n);
@@ -169,7 +172,7 @@ where
     };
     let rows: Vec<usize> = (0..n).collect();
     let (f, t, s) = estimate(&o, &rows, opts.second_order);
-    let reps: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = (0..opts.bootstrap)
+    let reps: Vec<Replicate> = (0..opts.bootstrap)
         .into_par_iter()
         .map(|k| {
             let mut rng = ChaCha8Rng::seed_from_u64(
@@ -180,7 +183,7 @@ where
         })
         .collect();
     let alpha = 0.5 * (1.0 - opts.confidence);
-    let interval = |value: f64, pick: &dyn Fn(&(Vec<f64>, Vec<f64>, Vec<f64>)) -> f64| {
+    let interval = |value: f64, pick: &dyn Fn(&Replicate) -> f64| {
         if reps.is_empty() {
             return Estimate {
                 value,
