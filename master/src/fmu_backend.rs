@@ -7,6 +7,7 @@ use crate::importer::{Causality, Fmu, Instance, VariableType};
 use crate::substructure::{Substructure, VarHandle};
 use crate::wiring::{CONTROLLER, DAMPER, ParameterValue, STRUCTURE};
 use anyhow::{Context, Result, bail};
+use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -159,7 +160,10 @@ pub struct FmuBackend {
 }
 
 impl FmuBackend {
-    /// Checks that the three FMUs open, and records their GUIDs and generation tools.
+    /// Checks that the three FMUs open, and records their GUIDs, generation tools and the
+    /// SHA-256 of each file (the GUID names the interface; the hash pins the binary, so that a
+    /// campaign does not resume on rebuilt FMUs). The folder is not recorded: the same FMUs
+    /// elsewhere are the same campaign.
     pub fn new(dir: &Path) -> Result<FmuBackend> {
         let probe = FmuFactory::open(dir)?;
         let fmus: serde_json::Map<String, serde_json::Value> = probe
@@ -167,32 +171,28 @@ impl FmuBackend {
             .iter()
             .map(|(unit, fmu)| {
                 let md = fmu.model_description();
-                (
+                let bytes = std::fs::read(fmu.path())
+                    .with_context(|| format!("cannot read {}", fmu.path().display()))?;
+                let sha256: String = Sha256::digest(&bytes)
+                    .iter()
+                    .map(|b| format!("{b:02x}"))
+                    .collect();
+                Ok((
                     unit.to_string(),
                     serde_json::json!({
-                        "file": fmu.path().display().to_string(),
+                        "file_name": fmu.path().file_name().map(|n| n.to_string_lossy()),
+                        "sha256": sha256,
                         "guid": md.guid,
                         "model_name": md.model_name,
                         "generation_tool": md.generation_tool,
                     }),
-                )
+                ))
             })
-            .collect();
+            .collect::<Result<_>>()?;
         Ok(FmuBackend {
             dir: dir.to_path_buf(),
             description: serde_json::json!({ "kind": "fmu", "fmus": fmus }),
         })
-    }
-
-    /// GUID of each unit's FMU.
-    pub fn guids(&self) -> serde_json::Value {
-        let mut m = serde_json::Map::new();
-        if let Some(fmus) = self.description["fmus"].as_object() {
-            for (k, v) in fmus {
-                m.insert(k.clone(), v["guid"].clone());
-            }
-        }
-        serde_json::Value::Object(m)
     }
 }
 
