@@ -58,17 +58,24 @@ pub const CONNECTIONS: &[Connection] = &[
     link(DAMPER, "f_measured", STRUCTURE, "f"),
 ];
 
-/// A recorded signal: column name in the time-series CSV and the output it samples.
+/// A named port: a column of an output file and the variable it comes from or goes to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub struct Probe {
-    /// Column name (with its unit).
+pub struct NamedPort {
+    /// Column name (with its unit for recorded signals, the paper's symbol for inputs).
     pub column: &'static str,
-    /// Sampled output.
+    /// The variable.
     pub port: Port,
 }
 
-const fn probe(column: &'static str, unit: &'static str, var: &'static str) -> Probe {
-    Probe {
+/// A recorded signal: column name in the time-series CSV and the output it samples.
+pub type Probe = NamedPort;
+
+/// A campaign input (MODEL.md section 6): its results-CSV column and the parameter it sets
+/// before initialisation (value in SI).
+pub type CampaignParameter = NamedPort;
+
+const fn named(column: &'static str, unit: &'static str, var: &'static str) -> NamedPort {
+    NamedPort {
         column,
         port: Port { unit, var },
     }
@@ -76,15 +83,15 @@ const fn probe(column: &'static str, unit: &'static str, var: &'static str) -> P
 
 /// Signals of `srths run`'s time series (after the time column `t_s`).
 pub const RUN_PROBES: &[Probe] = &[
-    probe("a_g_m_s2", GROUND, "a_g"),
-    probe("x1_m", STRUCTURE, "x[1]"),
-    probe("x2_m", STRUCTURE, "x[2]"),
-    probe("x3_m", STRUCTURE, "x[3]"),
-    probe("x_m_m", DAMPER, "x_m"),
-    probe("u_m", CONTROLLER, "u"),
-    probe("f_N", DAMPER, "f"),
-    probe("f_measured_N", DAMPER, "f_measured"),
-    probe("voltage_V", DAMPER, "voltage"),
+    named("a_g_m_s2", GROUND, "a_g"),
+    named("x1_m", STRUCTURE, "x[1]"),
+    named("x2_m", STRUCTURE, "x[2]"),
+    named("x3_m", STRUCTURE, "x[3]"),
+    named("x_m_m", DAMPER, "x_m"),
+    named("u_m", CONTROLLER, "u"),
+    named("f_N", DAMPER, "f"),
+    named("f_measured_N", DAMPER, "f_measured"),
+    named("voltage_V", DAMPER, "voltage"),
 ];
 
 /// Column of the target displacement (first floor) among the probes.
@@ -96,36 +103,20 @@ pub const FORCE: &str = "f_N";
 
 /// Signals a campaign run needs for its QoIs and tracking metrics.
 pub const CAMPAIGN_PROBES: &[Probe] = &[
-    probe(TARGET, STRUCTURE, "x[1]"),
-    probe(MEASURED, DAMPER, "x_m"),
-    probe(FORCE, DAMPER, "f"),
+    named(TARGET, STRUCTURE, "x[1]"),
+    named(MEASURED, DAMPER, "x_m"),
+    named(FORCE, DAMPER, "f"),
 ];
-
-/// A campaign input (MODEL.md section 6) and the parameter it sets before initialisation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub struct CampaignParameter {
-    /// Column name in the results CSV (the paper's symbol).
-    pub column: &'static str,
-    /// The parameter it sets (value in SI).
-    pub port: Port,
-}
-
-const fn param(column: &'static str, unit: &'static str, var: &'static str) -> CampaignParameter {
-    CampaignParameter {
-        column,
-        port: Port { unit, var },
-    }
-}
 
 /// The six lognormal inputs in the results-CSV order: L_b (m), L_c (m), M (kg), Z (1),
 /// K_xa (N.s/m), K_wa (N).
 pub const CAMPAIGN_PARAMETERS: [CampaignParameter; 6] = [
-    param("L_b", STRUCTURE, "L_b"),
-    param("L_c", STRUCTURE, "L_c"),
-    param("M", STRUCTURE, "m"),
-    param("Z", STRUCTURE, "zeta"),
-    param("K_xa", DAMPER, "k_xa"),
-    param("K_wa", DAMPER, "k_wa"),
+    named("L_b", STRUCTURE, "L_b"),
+    named("L_c", STRUCTURE, "L_c"),
+    named("M", STRUCTURE, "m"),
+    named("Z", STRUCTURE, "zeta"),
+    named("K_xa", DAMPER, "k_xa"),
+    named("K_wa", DAMPER, "k_wa"),
 ];
 
 /// Nominal values of the campaign inputs (SI): the units' own defaults (the crates' NOMINAL
