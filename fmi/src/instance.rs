@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::model::{Messages, Model};
-use crate::values::{Value, Values};
-use crate::variable::{Variable, check_table};
+use crate::values::Values;
+use crate::variable::{Kind, Variable, check_table};
 
 /// FMI 2.0 status codes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,20 +149,26 @@ pub struct Instance<M: Model> {
     log: Vec<LogRecord>,
 }
 
+#[inline]
 fn check_phase(phase: Phase, allowed: &[Phase], function: &str) -> Result<(), FmiError> {
     if allowed.contains(&phase) {
         Ok(())
     } else {
-        Err(FmiError::error(format!(
-            "{function}: illegal call in state {} (allowed in: {})",
-            phase.name(),
-            allowed
-                .iter()
-                .map(|p| p.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )))
+        Err(illegal_call(phase, allowed, function))
     }
+}
+
+#[cold]
+fn illegal_call(phase: Phase, allowed: &[Phase], function: &str) -> FmiError {
+    FmiError::error(format!(
+        "{function}: illegal call in state {} (allowed in: {})",
+        phase.name(),
+        allowed
+            .iter()
+            .map(|p| p.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
 }
 
 use Phase::*;
@@ -266,6 +272,9 @@ impl<M: Model> Instance<M> {
     }
 
     fn forward(&mut self, msg: Messages) {
+        if msg.events.is_empty() && msg.warnings.is_empty() {
+            return;
+        }
         for m in msg.events {
             self.log(Status::Ok, Category::Events, m);
         }
@@ -392,14 +401,25 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Whether `vr` names a variable of the given kind (the hot-path check; [`Self::variable`]
+    /// builds the error message).
+    #[inline]
+    fn has_kind(vr: u32, kind: &Kind) -> bool {
+        M::VARIABLES
+            .get(vr as usize)
+            .is_some_and(|v| std::mem::discriminant(&v.kind) == std::mem::discriminant(kind))
+    }
+
+    #[cold]
     fn variable(
         &self,
         vr: u32,
-        type_name: &str,
+        kind: &Kind,
         function: &str,
     ) -> Result<&'static Variable, FmiError> {
+        let type_name = kind_name(kind);
         match M::VARIABLES.get(vr as usize) {
-            Some(v) if v.type_name() == type_name => Ok(v),
+            Some(v) if std::mem::discriminant(&v.kind) == std::mem::discriminant(kind) => Ok(v),
             Some(v) => Err(FmiError::error(format!(
                 "{function}: value reference {vr} is '{}', a {} variable, not {type_name}",
                 v.name,
@@ -412,14 +432,14 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Reads the values of `vrs` of one type into `out` via `read`.
+    /// Reads the values of `vrs` of one kind into `out` via `read` (given the values and a vr).
     fn get<T>(
         &mut self,
         vrs: &[u32],
         out: &mut [T],
-        type_name: &str,
+        kind: &Kind,
         function: &str,
-        read: impl Fn(&Value) -> T,
+        read: impl Fn(&Values, usize) -> T,
     ) -> Result<(), FmiError> {
         check_phase(self.s.phase, GETTABLE, function)?;
         if vrs.len() != out.len() {
@@ -429,24 +449,26 @@ impl<M: Model> Instance<M> {
                 out.len()
             )));
         }
-        for &vr in vrs {
-            self.variable(vr, type_name, function)?;
+        if let Some(&bad) = vrs.iter().find(|&&vr| !Self::has_kind(vr, kind)) {
+            self.variable(bad, kind, function)?;
         }
         self.refresh(function)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = read(self.s.values.get(vr).expect("checked above"));
+            *o = read(&self.s.values, vr as usize);
         }
         Ok(())
     }
 
-    /// Checks every (vr, value) pair first, then writes them all (a rejected call writes nothing).
+    /// Checks every (vr, value) pair first (state, type, causality, range), then writes them
+    /// all with `write`, so that a rejected call writes nothing and the hot path never allocates.
     fn set<T: Copy>(
         &mut self,
         vrs: &[u32],
         xs: &[T],
-        type_name: &str,
+        kind: &Kind,
         function: &str,
-        check: impl Fn(&Variable, T) -> Result<Value, String>,
+        check: impl Fn(&Variable, T) -> Result<(), String>,
+        write: impl Fn(&mut Values, usize, T),
     ) -> Result<(), FmiError> {
         check_phase(self.s.phase, SETTABLE, function)?;
         if vrs.len() != xs.len() {
@@ -457,9 +479,11 @@ impl<M: Model> Instance<M> {
             )));
         }
         let initialized = self.s.phase == StepComplete;
-        // Two passes, so that a rejected call writes nothing and the hot path never allocates.
         for (&vr, &x) in vrs.iter().zip(xs) {
-            let v = self.variable(vr, type_name, function)?;
+            if !Self::has_kind(vr, kind) {
+                self.variable(vr, kind, function)?;
+            }
+            let v = &M::VARIABLES[vr as usize];
             if !v.settable(initialized) {
                 return Err(FmiError::error(format!(
                     "{function}: '{}' ({:?}, {:?}) cannot be set in state {}",
@@ -472,10 +496,7 @@ impl<M: Model> Instance<M> {
             check(v, x).map_err(|e| FmiError::error(format!("{function}: '{}': {e}", v.name)))?;
         }
         for (&vr, &x) in vrs.iter().zip(xs) {
-            let v = &M::VARIABLES[vr as usize];
-            let value = check(v, x)
-                .map_err(|e| FmiError::error(format!("{function}: '{}': {e}", v.name)))?;
-            *self.s.values.get_mut(vr).expect("checked above") = value;
+            write(&mut self.s.values, vr as usize, x);
         }
         if self.s.phase == Initialization {
             self.s.model_stale = true;
@@ -486,64 +507,78 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetReal.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
-        self.get(vrs, out, "Real", "fmi2GetReal", |v| match v {
-            Value::Real(x) => *x,
-            _ => unreachable!("type checked"),
+        self.get(vrs, out, &Kind::Real(None), "fmi2GetReal", |v, i| {
+            v.reals[i]
         })
     }
 
     /// fmi2GetInteger.
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
-        self.get(vrs, out, "Integer", "fmi2GetInteger", |v| match v {
-            Value::Integer(x) => *x,
-            _ => unreachable!("type checked"),
+        self.get(vrs, out, &Kind::Integer(None), "fmi2GetInteger", |v, i| {
+            v.integers[i]
         })
     }
 
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
-        self.get(vrs, out, "Boolean", "fmi2GetBoolean", |v| match v {
-            Value::Boolean(x) => *x,
-            _ => unreachable!("type checked"),
+        self.get(vrs, out, &Kind::Boolean(None), "fmi2GetBoolean", |v, i| {
+            v.booleans[i]
         })
     }
 
     /// fmi2GetString (copies; the ABI keeps the C strings alive until the next call).
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Result<(), FmiError> {
-        self.get(vrs, out, "String", "fmi2GetString", |v| match v {
-            Value::String(x) => x.clone(),
-            _ => unreachable!("type checked"),
+        self.get(vrs, out, &Kind::String(None), "fmi2GetString", |v, i| {
+            v.strings[i].clone()
         })
     }
 
     /// fmi2SetReal: every value must be finite and inside its variable's range.
     pub fn set_real(&mut self, vrs: &[u32], xs: &[f64]) -> Result<(), FmiError> {
-        self.set(vrs, xs, "Real", "fmi2SetReal", |v, x| {
-            v.range.check(x)?;
-            Ok(Value::Real(x))
-        })
+        self.set(
+            vrs,
+            xs,
+            &Kind::Real(None),
+            "fmi2SetReal",
+            |v, x| v.range.check(x),
+            |v, i, x| v.reals[i] = x,
+        )
     }
 
-    /// fmi2SetInteger.
+    /// fmi2SetInteger: every value must be inside its variable's range.
     pub fn set_integer(&mut self, vrs: &[u32], xs: &[i32]) -> Result<(), FmiError> {
-        self.set(vrs, xs, "Integer", "fmi2SetInteger", |v, x| {
-            v.range.check(x as f64)?;
-            Ok(Value::Integer(x))
-        })
+        self.set(
+            vrs,
+            xs,
+            &Kind::Integer(None),
+            "fmi2SetInteger",
+            |v, x| v.range.check(x as f64),
+            |v, i, x| v.integers[i] = x,
+        )
     }
 
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vrs: &[u32], xs: &[bool]) -> Result<(), FmiError> {
-        self.set(vrs, xs, "Boolean", "fmi2SetBoolean", |_, x| {
-            Ok(Value::Boolean(x))
-        })
+        self.set(
+            vrs,
+            xs,
+            &Kind::Boolean(None),
+            "fmi2SetBoolean",
+            |_, _| Ok(()),
+            |v, i, x| v.booleans[i] = x,
+        )
     }
 
     /// fmi2SetString.
     pub fn set_string(&mut self, vrs: &[u32], xs: &[&str]) -> Result<(), FmiError> {
-        self.set(vrs, xs, "String", "fmi2SetString", |_, x| {
-            Ok(Value::String(x.to_owned()))
-        })
+        self.set(
+            vrs,
+            xs,
+            &Kind::String(None),
+            "fmi2SetString",
+            |_, _| Ok(()),
+            |v, i, x| x.clone_into(&mut v.strings[i]),
+        )
     }
 
     /// fmi2DoStep from `t` (s) by `h` (s). `t` must equal the FMU's time up to rounding
@@ -663,5 +698,14 @@ impl<M: Model> Instance<M> {
                 .message
                 .replace("fmi2SetFMUstate", "fmi2DeSerializeFMUstate"),
         })
+    }
+}
+
+fn kind_name(kind: &Kind) -> &'static str {
+    match kind {
+        Kind::Real(_) => "Real",
+        Kind::Integer(_) => "Integer",
+        Kind::Boolean(_) => "Boolean",
+        Kind::String(_) => "String",
     }
 }

@@ -1,4 +1,8 @@
 //! The current values of all variables of one instance, indexed by value reference.
+//!
+//! Storage is one typed array per FMI type, each as long as the variable table and indexed by
+//! value reference (which the layer requires to equal the table position), so that a model's
+//! read or write is a single indexed load or store on the 4096 Hz hot path.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,82 +21,131 @@ pub enum Value {
     String(String),
 }
 
-/// The values of every variable of a model, indexed by value reference (which the layer
-/// requires to equal the position in the variable table). Calculated variables start at zero.
+/// The values of every variable of a model. Calculated variables start at zero (or false, or
+/// the empty string); the slots of the other types at a value reference are unused.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Values(Vec<Value>);
+pub struct Values {
+    pub(crate) reals: Vec<f64>,
+    pub(crate) integers: Vec<i32>,
+    pub(crate) booleans: Vec<bool>,
+    pub(crate) strings: Vec<String>,
+}
 
 impl Values {
     /// The start values of a variable table.
     pub fn start(vars: &[Variable]) -> Values {
-        Values(
-            vars.iter()
-                .map(|v| match v.kind {
-                    Kind::Real(s) => Value::Real(s.unwrap_or(0.0)),
-                    Kind::Integer(s) => Value::Integer(s.unwrap_or(0)),
-                    Kind::Boolean(s) => Value::Boolean(s.unwrap_or(false)),
-                    Kind::String(s) => Value::String(s.unwrap_or("").to_owned()),
-                })
-                .collect(),
-        )
+        let n = vars.len();
+        let mut v = Values {
+            reals: vec![0.0; n],
+            integers: vec![0; n],
+            booleans: vec![false; n],
+            strings: vec![String::new(); n],
+        };
+        for (i, var) in vars.iter().enumerate() {
+            match var.kind {
+                Kind::Real(s) => v.reals[i] = s.unwrap_or(0.0),
+                Kind::Integer(s) => v.integers[i] = s.unwrap_or(0),
+                Kind::Boolean(s) => v.booleans[i] = s.unwrap_or(false),
+                Kind::String(s) => v.strings[i] = s.unwrap_or("").to_owned(),
+            }
+        }
+        v
     }
 
-    /// The value at a value reference, if there is one.
-    pub fn get(&self, vr: u32) -> Option<&Value> {
-        self.0.get(vr as usize)
+    /// The value of `var`, typed by the variable's kind.
+    pub fn get(&self, var: &Variable) -> Value {
+        let i = var.vr as usize;
+        match var.kind {
+            Kind::Real(_) => Value::Real(self.reals[i]),
+            Kind::Integer(_) => Value::Integer(self.integers[i]),
+            Kind::Boolean(_) => Value::Boolean(self.booleans[i]),
+            Kind::String(_) => Value::String(self.strings[i].clone()),
+        }
     }
 
-    /// Mutable access to the value at a value reference.
-    pub fn get_mut(&mut self, vr: u32) -> Option<&mut Value> {
-        self.0.get_mut(vr as usize)
-    }
-
-    /// The Real value of `var`. Panics if `var` is not a Real of this table (a programming
-    /// error of the model; the layer turns the panic into fmi2Fatal).
+    /// The Real value of `var` (a Real of this model's table).
+    #[inline]
     pub fn real(&self, var: &Variable) -> f64 {
-        match self.0[var.vr as usize] {
-            Value::Real(x) => x,
-            ref other => panic!("variable {} is not Real but {other:?}", var.name),
-        }
+        debug_assert!(
+            matches!(var.kind, Kind::Real(_)),
+            "{} is not Real",
+            var.name
+        );
+        self.reals[var.vr as usize]
     }
 
-    /// Sets the Real value of `var` (see [`Values::real`] for the contract).
+    /// Sets the Real value of `var`.
+    #[inline]
     pub fn set_real(&mut self, var: &Variable, x: f64) {
-        match &mut self.0[var.vr as usize] {
-            Value::Real(slot) => *slot = x,
-            other => panic!("variable {} is not Real but {other:?}", var.name),
-        }
+        debug_assert!(
+            matches!(var.kind, Kind::Real(_)),
+            "{} is not Real",
+            var.name
+        );
+        self.reals[var.vr as usize] = x;
     }
 
     /// The Integer value of `var`.
+    #[inline]
     pub fn integer(&self, var: &Variable) -> i32 {
-        match self.0[var.vr as usize] {
-            Value::Integer(x) => x,
-            ref other => panic!("variable {} is not Integer but {other:?}", var.name),
-        }
+        debug_assert!(
+            matches!(var.kind, Kind::Integer(_)),
+            "{} is not Integer",
+            var.name
+        );
+        self.integers[var.vr as usize]
     }
 
     /// Sets the Integer value of `var`.
+    #[inline]
     pub fn set_integer(&mut self, var: &Variable, x: i32) {
-        match &mut self.0[var.vr as usize] {
-            Value::Integer(slot) => *slot = x,
-            other => panic!("variable {} is not Integer but {other:?}", var.name),
-        }
+        debug_assert!(
+            matches!(var.kind, Kind::Integer(_)),
+            "{} is not Integer",
+            var.name
+        );
+        self.integers[var.vr as usize] = x;
     }
 
     /// The Boolean value of `var`.
+    #[inline]
     pub fn boolean(&self, var: &Variable) -> bool {
-        match self.0[var.vr as usize] {
-            Value::Boolean(x) => x,
-            ref other => panic!("variable {} is not Boolean but {other:?}", var.name),
-        }
+        debug_assert!(
+            matches!(var.kind, Kind::Boolean(_)),
+            "{} is not Boolean",
+            var.name
+        );
+        self.booleans[var.vr as usize]
     }
 
     /// Sets the Boolean value of `var`.
+    #[inline]
     pub fn set_boolean(&mut self, var: &Variable, x: bool) {
-        match &mut self.0[var.vr as usize] {
-            Value::Boolean(slot) => *slot = x,
-            other => panic!("variable {} is not Boolean but {other:?}", var.name),
-        }
+        debug_assert!(
+            matches!(var.kind, Kind::Boolean(_)),
+            "{} is not Boolean",
+            var.name
+        );
+        self.booleans[var.vr as usize] = x;
+    }
+
+    /// The String value of `var`.
+    pub fn string(&self, var: &Variable) -> &str {
+        debug_assert!(
+            matches!(var.kind, Kind::String(_)),
+            "{} is not String",
+            var.name
+        );
+        &self.strings[var.vr as usize]
+    }
+
+    /// Sets the String value of `var`.
+    pub fn set_string(&mut self, var: &Variable, x: &str) {
+        debug_assert!(
+            matches!(var.kind, Kind::String(_)),
+            "{} is not String",
+            var.name
+        );
+        x.clone_into(&mut self.strings[var.vr as usize]);
     }
 }

@@ -130,8 +130,8 @@ pub struct Lag {
 }
 
 fn string(values: &Values, var: &Variable) -> String {
-    match values.get(var.vr) {
-        Some(Value::String(s)) => s.clone(),
+    match values.get(var) {
+        Value::String(s) => s,
         other => panic!("{} is not a String: {other:?}", var.name),
     }
 }
@@ -191,7 +191,7 @@ impl Model for Lag {
             panic!("tag 'panic' requests a panic while computing the outputs");
         }
         let echo = format!("{}:{}", self.label, tag);
-        *values.get_mut(ECHO.vr).expect("echo") = Value::String(echo);
+        values.set_string(&ECHO, &echo);
     }
 
     fn do_step(
