@@ -57,11 +57,16 @@ impl<'a> IncrementalOls<'a> {
         let mut v = col.to_vec();
         let norm0 = dot(col, col).sqrt();
         let mut rcol = vec![0.0; k + 1];
-        for _pass in 0..2 {
+        // classical Gram-Schmidt, repeated once only if the first pass cancelled most of the
+        // column ("twice is enough", Kahan / Parlett)
+        for pass in 0..2 {
             for (j, qj) in self.q.iter().enumerate() {
                 let c = dot(qj, &v);
                 rcol[j] += c;
                 axpy(-c, qj, &mut v);
+            }
+            if pass == 0 && dot(&v, &v).sqrt() > 0.5 * norm0 {
+                break;
             }
         }
         let rho = dot(&v, &v).sqrt();
@@ -74,8 +79,9 @@ impl<'a> IncrementalOls<'a> {
         let mut newcol = vec![0.0; k + 1];
         for (j, rinv_j) in self.rinv.iter().enumerate() {
             // (R^-1 r)_i = sum_j rinv[i][j] r_j over j >= i ; rinv stored by columns
-            for (i, &val) in rinv_j.iter().enumerate() {
-                newcol[i] -= val * rcol[j] / rho;
+            let f = rcol[j] / rho;
+            for (nc, &val) in newcol.iter_mut().zip(rinv_j) {
+                *nc -= val * f;
             }
         }
         newcol[k] = 1.0 / rho;
