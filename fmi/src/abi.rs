@@ -104,6 +104,7 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 
 /// Runs `body` on a checked component: NULL or foreign pointers are refused, panics are caught,
 /// the log is flushed to the host. Returns the C status.
+#[inline]
 unsafe fn with<M: Model>(
     c: Component,
     function: &str,
@@ -145,11 +146,13 @@ unsafe fn with<M: Model>(
             }
         }
     };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        for rec in comp.instance.take_log() {
-            unsafe { emit(comp.logger, comp.env, &comp.name, &rec) };
-        }
-    }));
+    if comp.instance.has_log() {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            for rec in comp.instance.take_log() {
+                unsafe { emit(comp.logger, comp.env, &comp.name, &rec) };
+            }
+        }));
+    }
     status as CStatus
 }
 

@@ -255,6 +255,12 @@ impl<M: Model> Instance<M> {
         self.s.model.as_ref()
     }
 
+    /// Whether messages are waiting for [`Instance::take_log`].
+    #[inline]
+    pub fn has_log(&self) -> bool {
+        !self.log.is_empty()
+    }
+
     /// Takes the messages collected since the last call (already filtered by the log mask).
     pub fn take_log(&mut self) -> Vec<LogRecord> {
         std::mem::take(&mut self.log)
