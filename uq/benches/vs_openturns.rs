@@ -96,7 +96,9 @@ fn main() -> Result<(), String> {
     let big = f.inputs.sample_lhs(n_eval, 1);
     let (v, pce_eval, pce_eval_cpu) = timed(|| pce.eval_many(&big));
     let (w, kr_eval, kr_eval_cpu) = timed(|| kr.predict_mean_many(&big));
-    std::hint::black_box((v, w));
+    let (dens, kde_wall, kde_cpu) = timed(|| srths_uq::kde::kde(&v, 512, None));
+    let dens = dens?;
+    std::hint::black_box((v, w, dens.pdf[0]));
 
     // OpenTURNS side, same data
     let py = python(&root)?;
@@ -179,6 +181,10 @@ fn main() -> Result<(), String> {
         kr_eval,
         g(&ot_kr["eval_cpu_seconds"]),
         kr_eval_cpu,
+    );
+    println!(
+        "KDE of the 1e6 PCE samples on 512 points (binned FFT, Silverman bandwidth {:.3e}): {kde_wall:.4} s wall, {kde_cpu:.2} s CPU",
+        dens.bandwidth
     );
     println!(
         "(machine load average at the end: {})",
