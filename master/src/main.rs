@@ -266,6 +266,9 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
 }
 
 fn main() {
+    // FMU log messages (target srths::fmu) and the master's own: warnings and errors by default,
+    // more with RUST_LOG (e.g. RUST_LOG=info).
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => run(a),
