@@ -227,6 +227,20 @@ pub fn model_description<M: Model>() -> String {
     body::<M>(&guid::<M>())
 }
 
+/// Test helper for model crates: the variable table obeys the FMI rules and the committed
+/// `modelDescription/<modelIdentifier>/modelDescription.xml` (found from the model crate's
+/// manifest folder, `env!("CARGO_MANIFEST_DIR")`) equals the generated one.
+pub fn assert_model_consistent<M: Model>(crate_dir: &str) {
+    if let Err(e) = crate::variable::check_table(M::VARIABLES) {
+        panic!("{}: {e}", M::INFO.model_name);
+    }
+    let path = std::path::Path::new(crate_dir)
+        .join("../modelDescription")
+        .join(M::INFO.model_identifier)
+        .join("modelDescription.xml");
+    assert_committed_description::<M>(&path);
+}
+
 /// Test helper for model crates: asserts that the committed model description at `path`
 /// equals the generated one. With `SRTHS_BLESS=1` in the environment it rewrites the file
 /// instead (then the test still fails, so a bless cannot pass silently in CI).

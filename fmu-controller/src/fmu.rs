@@ -299,15 +299,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn model_description_is_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../modelDescription/srths_controller/modelDescription.xml");
-        srths_fmi::description::assert_committed_description::<ControllerFmu>(&path);
-    }
-
-    #[test]
-    fn variable_table_obeys_fmi_rules() {
-        srths_fmi::variable::check_table(ControllerFmu::VARIABLES).unwrap();
+    fn variable_table_and_committed_model_description_agree() {
+        srths_fmi::description::assert_model_consistent::<ControllerFmu>(env!(
+            "CARGO_MANIFEST_DIR"
+        ));
     }
 
     #[test]

@@ -257,14 +257,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn model_description_is_current() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../modelDescription/srths_structure/modelDescription.xml");
-        srths_fmi::description::assert_committed_description::<StructureFmu>(&path);
-    }
-
-    #[test]
-    fn variable_table_obeys_fmi_rules() {
-        srths_fmi::variable::check_table(StructureFmu::VARIABLES).unwrap();
+    fn variable_table_and_committed_model_description_agree() {
+        srths_fmi::description::assert_model_consistent::<StructureFmu>(env!("CARGO_MANIFEST_DIR"));
     }
 }
