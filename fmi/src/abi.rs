@@ -407,12 +407,7 @@ pub unsafe fn get_boolean<M: Model>(
             let f = "fmi2GetBoolean";
             let vrs = slice(vr, n, "vr", f)?;
             let out = slice_mut(value, n, "value", f)?;
-            let mut b = vec![false; n];
-            comp.instance.get_boolean(vrs, &mut b)?;
-            for (o, x) in out.iter_mut().zip(b) {
-                *o = x as CBoolean;
-            }
-            Ok(Status::Ok)
+            ok(comp.instance.get_boolean(vrs, out))
         })
     }
 }
@@ -487,11 +482,9 @@ pub unsafe fn set_boolean<M: Model>(
     unsafe {
         with::<M>(c, "fmi2SetBoolean", |comp| {
             let f = "fmi2SetBoolean";
-            let b: Vec<bool> = slice(value, n, "value", f)?
-                .iter()
-                .map(|&x| x != 0)
-                .collect();
-            ok(comp.instance.set_boolean(slice(vr, n, "vr", f)?, &b))
+            ok(comp
+                .instance
+                .set_boolean(slice(vr, n, "vr", f)?, slice(value, n, "value", f)?))
         })
     }
 }

@@ -423,7 +423,7 @@ impl<M: Model> Instance<M> {
         kind: &Kind,
         function: &str,
     ) -> Result<&'static Variable, FmiError> {
-        let type_name = kind_name(kind);
+        let type_name = kind.type_name();
         match M::VARIABLES.get(vr as usize) {
             Some(v) if std::mem::discriminant(&v.kind) == std::mem::discriminant(kind) => Ok(v),
             Some(v) => Err(FmiError::error(format!(
@@ -526,9 +526,14 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetBoolean.
-    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
+    /// `T` is `bool`, or the C ABI's int (fmi2True = 1, fmi2False = 0).
+    pub fn get_boolean<T: From<bool>>(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [T],
+    ) -> Result<(), FmiError> {
         self.get(vrs, out, &Kind::Boolean(None), "fmi2GetBoolean", |v, i| {
-            v.booleans[i]
+            T::from(v.booleans[i])
         })
     }
 
@@ -564,14 +569,19 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetBoolean.
-    pub fn set_boolean(&mut self, vrs: &[u32], xs: &[bool]) -> Result<(), FmiError> {
+    /// `T` is `bool`, or the C ABI's int (any non-zero value is fmi2True).
+    pub fn set_boolean<T: Copy + PartialEq + From<bool>>(
+        &mut self,
+        vrs: &[u32],
+        xs: &[T],
+    ) -> Result<(), FmiError> {
         self.set(
             vrs,
             xs,
             &Kind::Boolean(None),
             "fmi2SetBoolean",
             |_, _| Ok(()),
-            |v, i, x| v.booleans[i] = x,
+            |v, i, x| v.booleans[i] = x != T::from(false),
         )
     }
 
@@ -704,14 +714,5 @@ impl<M: Model> Instance<M> {
                 .message
                 .replace("fmi2SetFMUstate", "fmi2DeSerializeFMUstate"),
         })
-    }
-}
-
-fn kind_name(kind: &Kind) -> &'static str {
-    match kind {
-        Kind::Real(_) => "Real",
-        Kind::Integer(_) => "Integer",
-        Kind::Boolean(_) => "Boolean",
-        Kind::String(_) => "String",
     }
 }

@@ -48,6 +48,18 @@ pub enum Kind {
     String(Option<&'static str>),
 }
 
+impl Kind {
+    /// The FMI 2.0 type name (`Real`, `Integer`, `Boolean`, `String`).
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Kind::Real(_) => "Real",
+            Kind::Integer(_) => "Integer",
+            Kind::Boolean(_) => "Boolean",
+            Kind::String(_) => "String",
+        }
+    }
+}
+
 /// The physical range a parameter must lie in; checked whenever the value is set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Range {
@@ -236,12 +248,7 @@ impl Variable {
 
     /// The FMI 2.0 type name of the variable (`Real`, `Integer`, `Boolean`, `String`).
     pub fn type_name(&self) -> &'static str {
-        match self.kind {
-            Kind::Real(_) => "Real",
-            Kind::Integer(_) => "Integer",
-            Kind::Boolean(_) => "Boolean",
-            Kind::String(_) => "String",
-        }
+        self.kind.type_name()
     }
 
     /// Whether the environment may set this variable in the given phase (FMI 2.0, section 4.2.4):
