@@ -102,6 +102,41 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
+#[cold]
+fn after_fatal<M: Model>(comp: &mut Comp<M>, function: &str) -> Status {
+    let msg = format!(
+        "{function}: the instance is in the Fatal state; only fmi2FreeInstance is possible"
+    );
+    comp.instance.log(Status::Fatal, Category::Fatal, msg);
+    Status::Fatal
+}
+
+#[cold]
+fn refused<M: Model>(comp: &mut Comp<M>, e: FmiError) -> Status {
+    let category = if e.status == Status::Fatal {
+        Category::Fatal
+    } else {
+        Category::Error
+    };
+    comp.instance.log(e.status, category, e.message);
+    e.status
+}
+
+#[cold]
+fn panicked<M: Model>(
+    comp: &mut Comp<M>,
+    function: &str,
+    payload: Box<dyn std::any::Any + Send>,
+) -> Status {
+    comp.instance.set_fatal();
+    let msg = format!(
+        "{function}: internal error (caught panic: {})",
+        panic_message(&*payload)
+    );
+    comp.instance.log(Status::Fatal, Category::Fatal, msg);
+    Status::Fatal
+}
+
 /// Runs `body` on a checked component: NULL or foreign pointers are refused, panics are caught,
 /// the log is flushed to the host. Returns the C status.
 #[inline]
@@ -118,42 +153,34 @@ unsafe fn with<M: Model>(
         return Status::Error as CStatus;
     }
     let status = if comp.instance.phase() == crate::instance::Phase::Fatal {
-        let msg = format!(
-            "{function}: the instance is in the Fatal state; only fmi2FreeInstance is possible"
-        );
-        comp.instance.log(Status::Fatal, Category::Fatal, msg);
-        Status::Fatal
+        after_fatal(comp, function)
     } else {
         match catch_unwind(AssertUnwindSafe(|| body(&mut *comp))) {
             Ok(Ok(status)) => status,
-            Ok(Err(e)) => {
-                let category = if e.status == Status::Fatal {
-                    Category::Fatal
-                } else {
-                    Category::Error
-                };
-                comp.instance.log(e.status, category, e.message);
-                e.status
-            }
-            Err(p) => {
-                comp.instance.set_fatal();
-                let msg = format!(
-                    "{function}: internal error (caught panic: {})",
-                    panic_message(&*p)
-                );
-                comp.instance.log(Status::Fatal, Category::Fatal, msg);
-                Status::Fatal
-            }
+            Ok(Err(e)) => refused(comp, e),
+            Err(p) => panicked(comp, function, p),
         }
     };
     if comp.instance.has_log() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            for rec in comp.instance.take_log() {
-                unsafe { emit(comp.logger, comp.env, &comp.name, &rec) };
-            }
-        }));
+        flush_log(comp);
     }
     status as CStatus
+}
+
+/// Passes the collected messages to the host's logger.
+#[cold]
+fn flush_log<M: Model>(comp: &mut Comp<M>) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        for rec in comp.instance.take_log() {
+            // SAFETY: logger and env are the host's, checked at instantiation.
+            unsafe { emit(comp.logger, comp.env, &comp.name, &rec) };
+        }
+    }));
+}
+
+#[cold]
+fn null_argument(function: &str, what: &str) -> FmiError {
+    FmiError::error(format!("{function}: {what} is NULL"))
 }
 
 /// A slice from a C array; `n == 0` gives an empty slice whatever the pointer, NULL with
@@ -167,7 +194,7 @@ unsafe fn slice<'a, T>(
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
-        Err(FmiError::error(format!("{function}: {what} is NULL")))
+        Err(null_argument(function, what))
     } else {
         Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
@@ -182,7 +209,7 @@ unsafe fn slice_mut<'a, T>(
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
-        Err(FmiError::error(format!("{function}: {what} is NULL")))
+        Err(null_argument(function, what))
     } else {
         Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
@@ -190,7 +217,7 @@ unsafe fn slice_mut<'a, T>(
 
 unsafe fn c_str<'a>(p: *const c_char, what: &str, function: &str) -> Result<&'a str, FmiError> {
     if p.is_null() {
-        return Err(FmiError::error(format!("{function}: {what} is NULL")));
+        return Err(null_argument(function, what));
     }
     unsafe { CStr::from_ptr(p) }
         .to_str()

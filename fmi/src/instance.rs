@@ -147,14 +147,30 @@ pub struct Instance<M: Model> {
     s: Snapshot<M>,
     log_mask: u32,
     log: Vec<LogRecord>,
+    /// The model's messages of the current call (kept, so a quiet step allocates nothing).
+    messages: Messages,
+}
+
+/// A set of phases as a bit mask (bit `phase as u8`), so that a state check is one test.
+#[derive(Clone, Copy)]
+struct Phases(&'static [Phase], u8);
+
+const fn phases(list: &'static [Phase]) -> Phases {
+    let mut mask = 0u8;
+    let mut i = 0;
+    while i < list.len() {
+        mask |= 1 << list[i] as u8;
+        i += 1;
+    }
+    Phases(list, mask)
 }
 
 #[inline]
-fn check_phase(phase: Phase, allowed: &[Phase], function: &str) -> Result<(), FmiError> {
-    if allowed.contains(&phase) {
+fn check_phase(phase: Phase, allowed: Phases, function: &str) -> Result<(), FmiError> {
+    if allowed.1 & (1 << phase as u8) != 0 {
         Ok(())
     } else {
-        Err(illegal_call(phase, allowed, function))
+        Err(illegal_call(phase, allowed.0, function))
     }
 }
 
@@ -171,16 +187,42 @@ fn illegal_call(phase: Phase, allowed: &[Phase], function: &str) -> FmiError {
     ))
 }
 
+#[cold]
+fn length_mismatch(function: &str, references: usize, values: usize) -> FmiError {
+    FmiError::error(format!(
+        "{function}: {references} references but {values} values"
+    ))
+}
+
+#[cold]
+fn not_settable(function: &str, v: &Variable, phase: Phase) -> FmiError {
+    FmiError::error(format!(
+        "{function}: '{}' ({:?}, {:?}) cannot be set in state {}",
+        v.name,
+        v.causality,
+        v.variability,
+        phase.name()
+    ))
+}
+
+#[cold]
+fn bad_value(function: &str, v: &Variable, reason: String) -> FmiError {
+    FmiError::error(format!("{function}: '{}': {reason}", v.name))
+}
+
 use Phase::*;
-const GETTABLE: &[Phase] = &[Initialization, StepComplete, Terminated, Error];
-const SETTABLE: &[Phase] = &[Instantiated, Initialization, StepComplete];
-const ALIVE: &[Phase] = &[
+const GETTABLE: Phases = phases(&[Initialization, StepComplete, Terminated, Error]);
+const SETTABLE: Phases = phases(&[Instantiated, Initialization, StepComplete]);
+const ALIVE: Phases = phases(&[
     Instantiated,
     Initialization,
     StepComplete,
     Terminated,
     Error,
-];
+]);
+const INSTANTIATED: Phases = phases(&[Instantiated]);
+const INITIALIZATION: Phases = phases(&[Initialization]);
+const STEP_COMPLETE: Phases = phases(&[StepComplete]);
 
 impl<M: Model> Instance<M> {
     /// A new instance at its start values, after the checks of fmi2Instantiate: the variable
@@ -216,6 +258,7 @@ impl<M: Model> Instance<M> {
                 Self::errors_only()
             },
             log: Vec::new(),
+            messages: Messages::default(),
         })
     }
 
@@ -277,10 +320,17 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn forward(&mut self, msg: Messages) {
-        if msg.events.is_empty() && msg.warnings.is_empty() {
-            return;
+    /// Moves the model's messages of this call into the log.
+    #[inline]
+    fn forward(&mut self) {
+        if !(self.messages.events.is_empty() && self.messages.warnings.is_empty()) {
+            self.forward_messages();
         }
+    }
+
+    #[cold]
+    fn forward_messages(&mut self) {
+        let msg = std::mem::take(&mut self.messages);
         for m in msg.events {
             self.log(Status::Ok, Category::Events, m);
         }
@@ -327,7 +377,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmiError> {
-        check_phase(self.s.phase, &[Instantiated], "fmi2SetupExperiment")?;
+        check_phase(self.s.phase, INSTANTIATED, "fmi2SetupExperiment")?;
         if !start.is_finite() {
             return Err(FmiError::error(format!(
                 "fmi2SetupExperiment: startTime {start} is not finite"
@@ -347,7 +397,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> Result<(), FmiError> {
-        check_phase(self.s.phase, &[Instantiated], "fmi2EnterInitializationMode")?;
+        check_phase(self.s.phase, INSTANTIATED, "fmi2EnterInitializationMode")?;
         self.s.phase = Initialization;
         self.s.model_stale = true;
         Ok(())
@@ -355,15 +405,10 @@ impl<M: Model> Instance<M> {
 
     /// Builds the model from the current parameters if they changed (initialisation mode), and
     /// brings the outputs up to date with the inputs.
+    #[inline]
     fn refresh(&mut self, function: &str) -> Result<(), FmiError> {
         if self.s.phase == Initialization && (self.s.model_stale || self.s.model.is_none()) {
-            let mut msg = Messages::default();
-            let built = M::initialize(&self.s.values, &mut msg);
-            self.forward(msg);
-            let model = built.map_err(|e| FmiError::error(format!("{function}: {e}")))?;
-            self.s.model = Some(model);
-            self.s.model_stale = false;
-            self.s.outputs_stale = true;
+            self.build_model(function)?;
         }
         if self.s.outputs_stale
             && let Some(model) = &self.s.model
@@ -374,13 +419,20 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    #[cold]
+    fn build_model(&mut self, function: &str) -> Result<(), FmiError> {
+        let built = M::initialize(&self.s.values, &mut self.messages);
+        self.forward();
+        let model = built.map_err(|e| FmiError::error(format!("{function}: {e}")))?;
+        self.s.model = Some(model);
+        self.s.model_stale = false;
+        self.s.outputs_stale = true;
+        Ok(())
+    }
+
     /// fmi2ExitInitializationMode: builds the model (errors name the offending parameters).
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
-        check_phase(
-            self.s.phase,
-            &[Initialization],
-            "fmi2ExitInitializationMode",
-        )?;
+        check_phase(self.s.phase, INITIALIZATION, "fmi2ExitInitializationMode")?;
         self.refresh("fmi2ExitInitializationMode")?;
         self.s.phase = StepComplete;
         let info = format!(
@@ -394,7 +446,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> Result<(), FmiError> {
-        check_phase(self.s.phase, &[StepComplete], "fmi2Terminate")?;
+        check_phase(self.s.phase, STEP_COMPLETE, "fmi2Terminate")?;
         self.s.phase = Terminated;
         Ok(())
     }
@@ -439,6 +491,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Reads the values of `vrs` of one kind into `out` via `read` (given the values and a vr).
+    #[inline]
     fn get<T>(
         &mut self,
         vrs: &[u32],
@@ -449,11 +502,7 @@ impl<M: Model> Instance<M> {
     ) -> Result<(), FmiError> {
         check_phase(self.s.phase, GETTABLE, function)?;
         if vrs.len() != out.len() {
-            return Err(FmiError::error(format!(
-                "{function}: {} references but {} values",
-                vrs.len(),
-                out.len()
-            )));
+            return Err(length_mismatch(function, vrs.len(), out.len()));
         }
         if let Some(&bad) = vrs.iter().find(|&&vr| !Self::has_kind(vr, kind)) {
             self.variable(bad, kind, function)?;
@@ -467,6 +516,7 @@ impl<M: Model> Instance<M> {
 
     /// Checks every (vr, value) pair first (state, type, causality, range), then writes them
     /// all with `write`, so that a rejected call writes nothing and the hot path never allocates.
+    #[inline]
     fn set<T: Copy>(
         &mut self,
         vrs: &[u32],
@@ -478,11 +528,7 @@ impl<M: Model> Instance<M> {
     ) -> Result<(), FmiError> {
         check_phase(self.s.phase, SETTABLE, function)?;
         if vrs.len() != xs.len() {
-            return Err(FmiError::error(format!(
-                "{function}: {} references but {} values",
-                vrs.len(),
-                xs.len()
-            )));
+            return Err(length_mismatch(function, vrs.len(), xs.len()));
         }
         let initialized = self.s.phase == StepComplete;
         for (&vr, &x) in vrs.iter().zip(xs) {
@@ -491,15 +537,11 @@ impl<M: Model> Instance<M> {
             }
             let v = &M::VARIABLES[vr as usize];
             if !v.settable(initialized) {
-                return Err(FmiError::error(format!(
-                    "{function}: '{}' ({:?}, {:?}) cannot be set in state {}",
-                    v.name,
-                    v.causality,
-                    v.variability,
-                    self.s.phase.name()
-                )));
+                return Err(not_settable(function, v, self.s.phase));
             }
-            check(v, x).map_err(|e| FmiError::error(format!("{function}: '{}': {e}", v.name)))?;
+            if let Err(e) = check(v, x) {
+                return Err(bad_value(function, v, e));
+            }
         }
         for (&vr, &x) in vrs.iter().zip(xs) {
             write(&mut self.s.values, vr as usize, x);
@@ -599,49 +641,67 @@ impl<M: Model> Instance<M> {
 
     /// fmi2DoStep from `t` (s) by `h` (s). `t` must equal the FMU's time up to rounding
     /// (1e-9 relative to max(1 s, |t|)); the FMU's time becomes `t + h`.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
-        check_phase(self.s.phase, &[StepComplete], "fmi2DoStep")?;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(FmiError::error(format!(
-                "fmi2DoStep: communicationStepSize {h} is not a positive finite number"
-            )));
-        }
-        if !t.is_finite() || (t - self.s.time).abs() > 1e-9 * self.s.time.abs().max(1.0) {
-            return Err(FmiError::error(format!(
-                "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {} s",
-                self.s.time
-            )));
-        }
-        if let Some(stop) = self.s.stop_time
-            && t + h > stop + 1e-9 * stop.abs().max(1.0)
-        {
-            return Err(FmiError::error(format!(
-                "fmi2DoStep: step to {} s passes stopTime {stop} s",
-                t + h
-            )));
+        check_phase(self.s.phase, STEP_COMPLETE, "fmi2DoStep")?;
+        let time = self.s.time;
+        let arguments_ok = h.is_finite()
+            && h > 0.0
+            && t.is_finite()
+            && (t - time).abs() <= 1e-9 * time.abs().max(1.0)
+            && self
+                .s
+                .stop_time
+                .is_none_or(|stop| t + h <= stop + 1e-9 * stop.abs().max(1.0));
+        if !arguments_ok {
+            return Err(self.step_argument_error(t, h));
         }
         let model = self
             .s
             .model
             .as_mut()
             .expect("a model exists in StepComplete");
-        let mut msg = Messages::default();
-        let result = model.do_step(&self.s.values, t, h, &mut msg);
-        self.forward(msg);
+        let result = model.do_step(&self.s.values, t, h, &mut self.messages);
+        self.forward();
         if let Err(e) = result {
-            self.s.phase = Error;
-            return Err(FmiError::error(format!("fmi2DoStep at t = {t} s: {e}")));
+            return Err(self.step_failed(t, e));
         }
         self.s.time = t + h;
         self.s.outputs_stale = true;
         Ok(())
     }
 
+    /// A model failure during fmi2DoStep: the instance enters the Error state.
+    #[cold]
+    fn step_failed(&mut self, t: f64, reason: String) -> FmiError {
+        self.s.phase = Error;
+        FmiError::error(format!("fmi2DoStep at t = {t} s: {reason}"))
+    }
+
+    /// Why fmi2DoStep refuses (t, h).
+    #[cold]
+    fn step_argument_error(&self, t: f64, h: f64) -> FmiError {
+        let time = self.s.time;
+        FmiError::error(if !(h.is_finite() && h > 0.0) {
+            format!("fmi2DoStep: communicationStepSize {h} is not a positive finite number")
+        } else if !t.is_finite() || (t - time).abs() > 1e-9 * time.abs().max(1.0) {
+            format!(
+                "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {time} s"
+            )
+        } else {
+            format!(
+                "fmi2DoStep: step to {} s passes stopTime {} s",
+                t + h,
+                self.s.stop_time.unwrap_or(f64::NAN)
+            )
+        })
+    }
+
     /// The last successful communication time, for fmi2GetRealStatus(fmi2LastSuccessfulTime).
     pub fn last_successful_time(&self) -> Result<f64, FmiError> {
         check_phase(
             self.s.phase,
-            &[StepComplete, Terminated, Error],
+            const { phases(&[StepComplete, Terminated, Error]) },
             "fmi2GetRealStatus",
         )?;
         Ok(self.s.time)
@@ -707,6 +767,7 @@ impl<M: Model> Instance<M> {
             s: Self::start(),
             log_mask: 0,
             log: Vec::new(),
+            messages: Messages::default(),
         };
         probe.deserialize_state(bytes).map_err(|e| FmiError {
             status: e.status,

@@ -75,18 +75,29 @@ pub enum Range {
 
 impl Range {
     /// Checks a value against the range; the error names the violated bound.
+    #[inline]
     pub fn check(&self, x: f64) -> Result<(), String> {
-        if !x.is_finite() {
-            return Err(format!("{x} is not a finite number"));
+        let inside = match *self {
+            Range::Any => x.is_finite(),
+            Range::Positive => x.is_finite() && x > 0.0,
+            Range::NonNegative => x.is_finite() && x >= 0.0,
+            Range::Between(lo, hi) => x.is_finite() && (lo..=hi).contains(&x),
+        };
+        if inside {
+            Ok(())
+        } else {
+            Err(self.violation(x))
         }
+    }
+
+    /// Why `x` is outside the range.
+    #[cold]
+    fn violation(&self, x: f64) -> String {
         match *self {
-            Range::Any => Ok(()),
-            Range::Positive if x > 0.0 => Ok(()),
-            Range::Positive => Err(format!("{x} is not positive (must be > 0)")),
-            Range::NonNegative if x >= 0.0 => Ok(()),
-            Range::NonNegative => Err(format!("{x} is negative (must be >= 0)")),
-            Range::Between(lo, hi) if (lo..=hi).contains(&x) => Ok(()),
-            Range::Between(lo, hi) => Err(format!("{x} is outside [{lo}, {hi}]")),
+            Range::Positive if x.is_finite() => format!("{x} is not positive (must be > 0)"),
+            Range::NonNegative if x.is_finite() => format!("{x} is negative (must be >= 0)"),
+            Range::Between(lo, hi) if x.is_finite() => format!("{x} is outside [{lo}, {hi}]"),
+            _ => format!("{x} is not a finite number"),
         }
     }
 

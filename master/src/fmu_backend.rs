@@ -34,7 +34,6 @@ struct FmuUnit {
     name: &'static str,
     fmu: Arc<Fmu>,
     instance: Instance,
-    refs: Vec<u32>,
 }
 
 fn real_ref(fmu: &Fmu, unit: &str, var: &str, causality: &[Causality]) -> Result<u32> {
@@ -72,14 +71,14 @@ impl Substructure for FmuUnit {
         )?))
     }
     fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
-        self.refs.clear();
-        self.refs.extend(handles.iter().map(|h| h.0));
-        Ok(self.instance.set_real(&self.refs, values)?)
+        Ok(self
+            .instance
+            .set_real(VarHandle::as_u32s(handles), values)?)
     }
     fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()> {
-        self.refs.clear();
-        self.refs.extend(handles.iter().map(|h| h.0));
-        Ok(self.instance.get_real(&self.refs, values)?)
+        Ok(self
+            .instance
+            .get_real(VarHandle::as_u32s(handles), values)?)
     }
     fn step(&mut self, t: f64, h: f64) -> Result<()> {
         Ok(self.instance.do_step(t, h)?)
@@ -146,7 +145,6 @@ impl UnitFactory for FmuFactory {
                 name: unit,
                 fmu,
                 instance,
-                refs: Vec::with_capacity(8),
             }));
         }
         Ok(units)

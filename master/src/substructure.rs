@@ -8,7 +8,16 @@ use anyhow::{Result, bail};
 
 /// A resolved variable of a unit (for FMUs: its value reference).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(transparent)]
 pub struct VarHandle(pub u32);
+
+impl VarHandle {
+    /// The handles as plain `u32`s (for FMUs: the value-reference array), without a copy.
+    pub fn as_u32s(handles: &[VarHandle]) -> &[u32] {
+        // SAFETY: VarHandle is repr(transparent) over u32, so the slices have the same layout.
+        unsafe { std::slice::from_raw_parts(handles.as_ptr().cast::<u32>(), handles.len()) }
+    }
+}
 
 /// A coupled unit. Values are SI as declared by the unit's variables.
 pub trait Substructure: Send {

@@ -21,6 +21,7 @@ pub type Fmi2StatusRaw = c_int;
 
 pub const FMI2_TRUE: Fmi2Boolean = 1;
 pub const FMI2_FALSE: Fmi2Boolean = 0;
+pub const FMI2_OK: c_int = 0;
 /// `fmi2Type::fmi2CoSimulation`.
 pub const FMI2_CO_SIMULATION: c_int = 1;
 

@@ -154,8 +154,23 @@ impl Instance {
     }
 
     /// Applies the status policy (module documentation) to a returned status.
-    #[inline]
+    #[inline(always)]
     fn finish(&mut self, function: &'static str, raw: c_int, mark: u64) -> Result<(), ImportError> {
+        if raw == ffi::FMI2_OK {
+            Ok(())
+        } else {
+            self.finish_not_ok(function, raw, mark)
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn finish_not_ok(
+        &mut self,
+        function: &'static str,
+        raw: c_int,
+        mark: u64,
+    ) -> Result<(), ImportError> {
         match Status::from_raw(raw) {
             Status::Ok => Ok(()),
             Status::Warning => {
@@ -180,6 +195,7 @@ impl Instance {
         }
     }
 
+    #[inline(always)]
     fn check_lengths(
         &self,
         function: &'static str,
