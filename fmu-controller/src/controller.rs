@@ -282,52 +282,68 @@ impl Controller {
         let u_prev = st.command;
         let zeta = Vector4::new(st.posterior[0], st.posterior[1], st.posterior[2], u_prev);
         let mpc = &self.design.mpc;
-        let q = mpc.linear_term(&zeta, st.r_hat);
-        let b = mpc.bounds(&zeta);
-        let free = mpc.qp().unconstrained_minimiser(&q);
-        let plan = if mpc.qp().satisfies_constraints(&free, &b) {
+        let unconstrained = mpc.free_prediction(
+            &zeta,
+            st.r_hat,
+            &mut st.predicted_displacement,
+            &mut st.predicted_velocity,
+        );
+        if unconstrained {
             st.fast_path_solves += 1;
             st.constraint_active = false;
-            free
+            mpc.free_plan(&zeta, st.r_hat, &mut st.plan);
         } else {
-            st.clarabel_solves += 1;
-            st.constraint_active = true;
-            let t = self.state.next_instant as f64 * self.params.control_interval;
-            match mpc.qp().solve_clarabel(&q, &b) {
-                Ok(s) if s.is_usable() => {
-                    if s.status == SolverStatus::AlmostSolved {
-                        self.state.almost_solved += 1;
-                        self.warn(format!(
-                            "t = {t:.6} s: clarabel reached reduced accuracy only (AlmostSolved)"
-                        ));
-                    }
-                    s.x
-                }
-                outcome => {
-                    let reason = match outcome {
-                        Ok(ClarabelSolution { status, .. }) => format!("status {status:?}"),
-                        Err(e) => e,
-                    };
-                    self.state.solver_failures += 1;
-                    self.warn(format!(
-                        "t = {t:.6} s: MPC solve failed ({reason}); applying the previous plan \
-                         shifted by one control interval"
-                    ));
-                    let old = &self.state.plan;
-                    DVector::from_fn(old.len(), |i, _| old[(i + 1).min(old.len() - 1)])
-                }
-            }
-        };
+            self.constrained_update(&zeta);
+        }
         let st = &mut self.state;
-        let (y_pred, v_pred) = self.design.mpc.predict(&zeta, &plan);
-        st.command = plan[0];
+        st.command = st.plan[0];
         st.prior = self
             .design
             .kalman
             .predict(&st.posterior, st.command, u_prev);
-        st.plan = plan.as_slice().to_vec();
-        st.predicted_displacement = y_pred.as_slice().to_vec();
-        st.predicted_velocity = v_pred.as_slice().to_vec();
+    }
+
+    /// The plan when the unconstrained minimiser violates a limit: clarabel's solution, or, if
+    /// clarabel fails, the previous plan shifted by one control interval. Writes the plan and its
+    /// predictions into the state.
+    #[cold]
+    fn constrained_update(&mut self, zeta: &Vector4<f64>) {
+        let mpc = &self.design.mpc;
+        let r_hat = self.state.r_hat;
+        self.state.clarabel_solves += 1;
+        self.state.constraint_active = true;
+        let t = self.state.next_instant as f64 * self.params.control_interval;
+        let q = mpc.linear_term(zeta, r_hat);
+        let b = mpc.bounds(zeta);
+        let plan = match mpc.qp().solve_clarabel(&q, &b) {
+            Ok(s) if s.is_usable() => {
+                if s.status == SolverStatus::AlmostSolved {
+                    self.state.almost_solved += 1;
+                    self.warn(format!(
+                        "t = {t:.6} s: clarabel reached reduced accuracy only (AlmostSolved)"
+                    ));
+                }
+                s.x
+            }
+            outcome => {
+                let reason = match outcome {
+                    Ok(ClarabelSolution { status, .. }) => format!("status {status:?}"),
+                    Err(e) => e,
+                };
+                self.state.solver_failures += 1;
+                self.warn(format!(
+                    "t = {t:.6} s: MPC solve failed ({reason}); applying the previous plan \
+                     shifted by one control interval"
+                ));
+                let old = &self.state.plan;
+                DVector::from_fn(old.len(), |i, _| old[(i + 1).min(old.len() - 1)])
+            }
+        };
+        let (y_pred, v_pred) = self.design.mpc.predict(zeta, &plan);
+        let st = &mut self.state;
+        st.plan.copy_from_slice(plan.as_slice());
+        st.predicted_displacement.copy_from_slice(y_pred.as_slice());
+        st.predicted_velocity.copy_from_slice(v_pred.as_slice());
     }
 
     /// The command output after the last step (m).

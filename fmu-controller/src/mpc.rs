@@ -13,6 +13,11 @@
 //!
 //! Constraints, for i = 1..P: |Y_i| <= stroke limit, |V_i| <= velocity limit, as A U <= b(zeta)
 //! with A = [S_yu; -S_yu; S_vu; -S_vu] fixed.
+//!
+//! Fast path: the unconstrained minimiser U* = -H^-1 q is linear in (zeta, r_hat), and so are its
+//! predictions Y(U*) and V(U*). Their P x 5 maps are computed once, so a control update whose U*
+//! respects every limit (then U* solves the QP) costs three small affine maps and 2P comparisons,
+//! with no allocation; only an update with an active limit builds q and b for clarabel.
 
 use crate::discrete_model::DiscreteActuator;
 use crate::qp::DenseQp;
@@ -37,6 +42,26 @@ pub struct MpcDesign {
     stroke_limit: f64,
     velocity_limit: f64,
     qp: DenseQp,
+    /// The unconstrained minimiser U* = -H^-1 q and its predictions Y(U*), V(U*) are affine in
+    /// (zeta, r_hat): row i of each P x 5 map holds the coefficients of zeta (4) and r_hat (1).
+    free_plan: DMatrix<f64>,
+    free_y: DMatrix<f64>,
+    free_v: DMatrix<f64>,
+}
+
+/// `out[i] = map[(i, 0..4)] . zeta + map[(i, 4)] r_hat` for a P x 5 affine map.
+fn apply_affine(map: &DMatrix<f64>, zeta: &Vector4<f64>, r_hat: f64, out: &mut [f64]) {
+    let (z0, z1, z2, z3) = (zeta[0], zeta[1], zeta[2], zeta[3]);
+    let (c0, c1, c2, c3, c4) = (
+        map.column(0),
+        map.column(1),
+        map.column(2),
+        map.column(3),
+        map.column(4),
+    );
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = c0[i] * z0 + c1[i] * z1 + c2[i] * z2 + c3[i] * z3 + c4[i] * r_hat;
+    }
 }
 
 /// Predicted displacement (Y) and velocity (V) over the horizon, by direct simulation of the model.
@@ -100,6 +125,16 @@ impl MpcDesign {
             _ => -s_vu[(i % p, j)],
         });
         let qp = DenseQp::new(h, a)?;
+        let mut q_zr = DMatrix::zeros(p, ESTIMATE_LEN + 1);
+        q_zr.columns_mut(0, ESTIMATE_LEN).copy_from(&q_z);
+        q_zr.set_column(ESTIMATE_LEN, &q_r);
+        let free_plan = qp.unconstrained_minimisers(&q_zr);
+        let mut free_y = &s_yu * &free_plan;
+        let mut y_zeta = free_y.columns_mut(0, ESTIMATE_LEN);
+        y_zeta += &s_yz;
+        let mut free_v = &s_vu * &free_plan;
+        let mut v_zeta = free_v.columns_mut(0, ESTIMATE_LEN);
+        v_zeta += &s_vz;
         Ok(MpcDesign {
             horizon,
             s_yz,
@@ -113,6 +148,9 @@ impl MpcDesign {
             stroke_limit,
             velocity_limit,
             qp,
+            free_plan,
+            free_y,
+            free_v,
         })
     }
 
@@ -129,6 +167,28 @@ impl MpcDesign {
     /// The linear term q of the cost for the estimate zeta and the extrapolated reference (mm).
     pub fn linear_term(&self, zeta: &Vector4<f64>, r_hat: f64) -> DVector<f64> {
         &self.q_z * zeta + &self.q_r * r_hat
+    }
+
+    /// The predicted displacement Y (mm) and velocity V (mm/s) at k+1..k+P under the
+    /// unconstrained minimiser U* for (zeta, r_hat), written into `y` and `v` (length P). True
+    /// when every |Y_i| and |V_i| is inside its limit, i.e. when U* satisfies A U <= b(zeta) and
+    /// so solves the QP (then [`MpcDesign::free_plan`] gives it). No allocation.
+    pub fn free_prediction(
+        &self,
+        zeta: &Vector4<f64>,
+        r_hat: f64,
+        y: &mut [f64],
+        v: &mut [f64],
+    ) -> bool {
+        apply_affine(&self.free_y, zeta, r_hat, y);
+        apply_affine(&self.free_v, zeta, r_hat, v);
+        y.iter().all(|yi| yi.abs() <= self.stroke_limit)
+            && v.iter().all(|vi| vi.abs() <= self.velocity_limit)
+    }
+
+    /// The unconstrained minimiser U* = -H^-1 q(zeta, r_hat) (mm), written into `u` (length P).
+    pub fn free_plan(&self, zeta: &Vector4<f64>, r_hat: f64, u: &mut [f64]) {
+        apply_affine(&self.free_plan, zeta, r_hat, u);
     }
 
     /// The constraint bounds b(zeta).
@@ -196,5 +256,45 @@ mod tests {
         for i in 0..10 {
             assert!((y[i] - ys[i]).abs() < 1e-12 && (v[i] - vs[i]).abs() < 1e-10);
         }
+    }
+
+    /// The precomputed affine maps give the same plan, predictions and feasibility verdict as
+    /// the explicit path: q, Cholesky solve, predict, A U <= b.
+    #[test]
+    fn free_prediction_matches_the_explicit_unconstrained_solution() {
+        let model = DiscreteActuator::new(&ActuatorModel::PAPER, 1.0 / 1024.0, 1.0 / 4096.0);
+        let mpc = MpcDesign::new(&model, 10, 64.072, 0.1, 250.0, 100.0).unwrap();
+        let (mut u, mut y, mut v) = (vec![0.0; 10], vec![0.0; 10], vec![0.0; 10]);
+        let (mut inside, mut outside) = (0, 0);
+        for k in 0..200 {
+            // Amplitudes grow with k, from well inside the limits to far outside them.
+            let (s, a) = (k as f64, (k as f64 / 50.0).powi(3));
+            let zeta = Vector4::new(
+                a * (0.37 * s).sin(),
+                10.0 * a * (0.11 * s).cos(),
+                0.1 * a * (0.23 * s).sin(),
+                a * (0.41 * s).cos(),
+            );
+            let r_hat = a * (0.29 * s).sin();
+            let q = mpc.linear_term(&zeta, r_hat);
+            let free = mpc.qp().unconstrained_minimiser(&q);
+            let (ye, ve) = mpc.predict(&zeta, &free);
+            let feasible = mpc.qp().satisfies_constraints(&free, &mpc.bounds(&zeta));
+            let verdict = mpc.free_prediction(&zeta, r_hat, &mut y, &mut v);
+            mpc.free_plan(&zeta, r_hat, &mut u);
+            let scale = free.amax().max(1.0);
+            for i in 0..10 {
+                assert!((u[i] - free[i]).abs() < 1e-9 * scale, "{k} u[{i}]");
+                assert!((y[i] - ye[i]).abs() < 1e-9 * scale, "{k} y[{i}]");
+                assert!((v[i] - ve[i]).abs() < 1e-7 * scale, "{k} v[{i}]");
+            }
+            assert_eq!(verdict, feasible, "sample {k}");
+            if verdict { inside += 1 } else { outside += 1 }
+        }
+        // Both verdicts occur, so the comparison covers each.
+        assert!(
+            inside > 20 && outside > 20,
+            "{inside} inside, {outside} outside"
+        );
     }
 }

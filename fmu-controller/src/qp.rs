@@ -171,6 +171,11 @@ impl DenseQp {
         -self.cholesky.solve(q)
     }
 
+    /// The unconstrained minimisers -H^-1 Q of several linear terms at once (the columns of Q).
+    pub fn unconstrained_minimisers(&self, q: &DMatrix<f64>) -> DMatrix<f64> {
+        -self.cholesky.solve(q)
+    }
+
     /// True when A x <= b holds row by row.
     pub fn satisfies_constraints(&self, x: &DVector<f64>, b: &DVector<f64>) -> bool {
         (&self.constraints * x)
