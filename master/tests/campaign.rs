@@ -126,7 +126,20 @@ fn a_campaign_killed_with_sigkill_resumes_to_the_identical_file() {
     assert!(srths(&args, &whole).status().unwrap().success());
 
     let csv = killed.join("results.csv");
-    let mut child = srths(&args, &killed).spawn().unwrap();
+    // A private temporary folder shows the FMUs' unpack folders the killed process leaves.
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let unpacked = |pid: u32| {
+        std::fs::read_dir(&tmp)
+            .unwrap()
+            .filter(|e| {
+                let name = e.as_ref().unwrap().file_name();
+                name.to_string_lossy()
+                    .starts_with(&format!("srths-fmu-{pid}-"))
+            })
+            .count()
+    };
+    let mut child = srths(&args, &killed).env("TMPDIR", &tmp).spawn().unwrap();
     let start = Instant::now();
     while data_rows(&csv) < 3 {
         assert!(start.elapsed() < Duration::from_secs(120), "no progress");
@@ -134,6 +147,11 @@ fn a_campaign_killed_with_sigkill_resumes_to_the_identical_file() {
     }
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
+    let killed_pid = child.id();
+    assert!(
+        unpacked(killed_pid) > 0,
+        "no unpack folder was left to clean"
+    );
     let done = data_rows(&csv);
     assert!(
         done < 10,
@@ -144,7 +162,18 @@ fn a_campaign_killed_with_sigkill_resumes_to_the_identical_file() {
     text.push_str("7,0.81,0.6");
     std::fs::write(&csv, text).unwrap();
 
-    assert!(srths(&args, &killed).status().unwrap().success());
+    assert!(
+        srths(&args, &killed)
+            .env("TMPDIR", &tmp)
+            .status()
+            .unwrap()
+            .success()
+    );
+    assert_eq!(
+        unpacked(killed_pid),
+        0,
+        "the rerun removes the killed run's folders"
+    );
     assert_eq!(
         std::fs::read(&csv).unwrap(),
         std::fs::read(whole.join("results.csv")).unwrap()
