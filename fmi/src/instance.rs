@@ -140,6 +140,41 @@ struct Snapshot<M> {
     outputs_stale: bool,
 }
 
+/// What the hot path checks about one variable, packed: its type, whether it may be set before
+/// and after initialisation, and the closed interval its value must lie in (non-finite values
+/// fall outside every interval).
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    kind: u8,
+    settable_before: bool,
+    settable_after: bool,
+    lo: f64,
+    hi: f64,
+}
+
+impl Slot {
+    fn of(v: &Variable) -> Slot {
+        let (lo, hi) = v.range.interval();
+        Slot {
+            kind: kind_tag(&v.kind),
+            settable_before: v.settable(false),
+            settable_after: v.settable(true),
+            lo,
+            hi,
+        }
+    }
+}
+
+/// A number per FMI type.
+const fn kind_tag(kind: &Kind) -> u8 {
+    match kind {
+        Kind::Real(_) => 0,
+        Kind::Integer(_) => 1,
+        Kind::Boolean(_) => 2,
+        Kind::String(_) => 3,
+    }
+}
+
 /// One FMU instance.
 pub struct Instance<M: Model> {
     name: String,
@@ -149,6 +184,8 @@ pub struct Instance<M: Model> {
     log: Vec<LogRecord>,
     /// The model's messages of the current call (kept, so a quiet step allocates nothing).
     messages: Messages,
+    /// [`Slot`]s of the variable table, indexed by value reference.
+    slots: Box<[Slot]>,
 }
 
 /// A set of phases as a bit mask (bit `phase as u8`), so that a state check is one test.
@@ -259,6 +296,7 @@ impl<M: Model> Instance<M> {
             },
             log: Vec::new(),
             messages: Messages::default(),
+            slots: M::VARIABLES.iter().map(Slot::of).collect(),
         })
     }
 
@@ -459,15 +497,6 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Whether `vr` names a variable of the given kind (the hot-path check; [`Self::variable`]
-    /// builds the error message).
-    #[inline]
-    fn has_kind(vr: u32, kind: &Kind) -> bool {
-        M::VARIABLES
-            .get(vr as usize)
-            .is_some_and(|v| std::mem::discriminant(&v.kind) == std::mem::discriminant(kind))
-    }
-
     #[cold]
     fn variable(
         &self,
@@ -504,7 +533,11 @@ impl<M: Model> Instance<M> {
         if vrs.len() != out.len() {
             return Err(length_mismatch(function, vrs.len(), out.len()));
         }
-        if let Some(&bad) = vrs.iter().find(|&&vr| !Self::has_kind(vr, kind)) {
+        let tag = kind_tag(kind);
+        if let Some(&bad) = vrs
+            .iter()
+            .find(|&&vr| self.slots.get(vr as usize).is_none_or(|s| s.kind != tag))
+        {
             self.variable(bad, kind, function)?;
         }
         self.refresh(function)?;
@@ -516,6 +549,7 @@ impl<M: Model> Instance<M> {
 
     /// Checks every (vr, value) pair first (state, type, causality, range), then writes them
     /// all with `write`, so that a rejected call writes nothing and the hot path never allocates.
+    /// `number` gives the value to check against the variable's range (None: no range).
     #[inline]
     fn set<T: Copy>(
         &mut self,
@@ -523,7 +557,7 @@ impl<M: Model> Instance<M> {
         xs: &[T],
         kind: &Kind,
         function: &str,
-        check: impl Fn(&Variable, T) -> Result<(), String>,
+        number: impl Fn(T) -> Option<f64>,
         write: impl Fn(&mut Values, usize, T),
     ) -> Result<(), FmiError> {
         check_phase(self.s.phase, SETTABLE, function)?;
@@ -531,17 +565,20 @@ impl<M: Model> Instance<M> {
             return Err(length_mismatch(function, vrs.len(), xs.len()));
         }
         let initialized = self.s.phase == StepComplete;
-        for (&vr, &x) in vrs.iter().zip(xs) {
-            if !Self::has_kind(vr, kind) {
-                self.variable(vr, kind, function)?;
-            }
-            let v = &M::VARIABLES[vr as usize];
-            if !v.settable(initialized) {
-                return Err(not_settable(function, v, self.s.phase));
-            }
-            if let Err(e) = check(v, x) {
-                return Err(bad_value(function, v, e));
-            }
+        let tag = kind_tag(kind);
+        let accepted = vrs.iter().zip(xs).all(|(&vr, &x)| {
+            self.slots.get(vr as usize).is_some_and(|s| {
+                s.kind == tag
+                    && (if initialized {
+                        s.settable_after
+                    } else {
+                        s.settable_before
+                    })
+                    && number(x).is_none_or(|x| s.lo <= x && x <= s.hi)
+            })
+        });
+        if !accepted {
+            return Err(self.set_refusal(vrs, xs, kind, function, number));
         }
         for (&vr, &x) in vrs.iter().zip(xs) {
             write(&mut self.s.values, vr as usize, x);
@@ -551,6 +588,32 @@ impl<M: Model> Instance<M> {
         }
         self.s.outputs_stale = true;
         Ok(())
+    }
+
+    /// Why [`Self::set`] refuses: the first (vr, value) pair at fault, from the variable table.
+    #[cold]
+    fn set_refusal<T: Copy>(
+        &self,
+        vrs: &[u32],
+        xs: &[T],
+        kind: &Kind,
+        function: &str,
+        number: impl Fn(T) -> Option<f64>,
+    ) -> FmiError {
+        let initialized = self.s.phase == StepComplete;
+        for (&vr, &x) in vrs.iter().zip(xs) {
+            let v = match self.variable(vr, kind, function) {
+                Ok(v) => v,
+                Err(e) => return e,
+            };
+            if !v.settable(initialized) {
+                return not_settable(function, v, self.s.phase);
+            }
+            if let Some(Err(e)) = number(x).map(|x| v.range.check(x)) {
+                return bad_value(function, v, e);
+            }
+        }
+        FmiError::error(format!("{function}: refused"))
     }
 
     /// fmi2GetReal.
@@ -593,7 +656,7 @@ impl<M: Model> Instance<M> {
             xs,
             &Kind::Real(None),
             "fmi2SetReal",
-            |v, x| v.range.check(x),
+            Some,
             |v, i, x| v.reals[i] = x,
         )
     }
@@ -605,7 +668,7 @@ impl<M: Model> Instance<M> {
             xs,
             &Kind::Integer(None),
             "fmi2SetInteger",
-            |v, x| v.range.check(x as f64),
+            |x| Some(x as f64),
             |v, i, x| v.integers[i] = x,
         )
     }
@@ -622,7 +685,7 @@ impl<M: Model> Instance<M> {
             xs,
             &Kind::Boolean(None),
             "fmi2SetBoolean",
-            |_, _| Ok(()),
+            |_| None,
             |v, i, x| v.booleans[i] = x != T::from(false),
         )
     }
@@ -634,7 +697,7 @@ impl<M: Model> Instance<M> {
             xs,
             &Kind::String(None),
             "fmi2SetString",
-            |_, _| Ok(()),
+            |_| None,
             |v, i, x| x.clone_into(&mut v.strings[i]),
         )
     }
@@ -768,6 +831,7 @@ impl<M: Model> Instance<M> {
             log_mask: 0,
             log: Vec::new(),
             messages: Messages::default(),
+            slots: self.slots.clone(),
         };
         probe.deserialize_state(bytes).map_err(|e| FmiError {
             status: e.status,

@@ -90,6 +90,18 @@ impl Range {
         }
     }
 
+    /// The closed interval [lo, hi] of accepted values: `lo <= x && x <= hi` holds exactly when
+    /// [`Range::check`] accepts `x` (NaN and the infinities fall outside every interval).
+    pub fn interval(&self) -> (f64, f64) {
+        match *self {
+            Range::Any => (f64::MIN, f64::MAX),
+            // The smallest positive subnormal: x >= it is x > 0.
+            Range::Positive => (f64::from_bits(1), f64::MAX),
+            Range::NonNegative => (0.0, f64::MAX),
+            Range::Between(lo, hi) => (lo.max(f64::MIN), hi.min(f64::MAX)),
+        }
+    }
+
     /// Why `x` is outside the range.
     #[cold]
     fn violation(&self, x: f64) -> String {
@@ -380,6 +392,42 @@ fn structured_name_ok(name: &str) -> bool {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn range_interval_accepts_exactly_what_check_accepts() {
+        let tiny = f64::from_bits(1);
+        let xs = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            -1.0,
+            -tiny,
+            -0.0,
+            0.0,
+            tiny,
+            f64::MIN_POSITIVE,
+            0.5,
+            1.0,
+            2.0,
+            3.0,
+        ];
+        let ranges = [
+            Range::Any,
+            Range::Positive,
+            Range::NonNegative,
+            Range::Between(0.5, 2.0),
+            Range::Between(-1.0, 0.0),
+            Range::Between(f64::NEG_INFINITY, f64::INFINITY),
+        ];
+        for r in ranges {
+            let (lo, hi) = r.interval();
+            for x in xs {
+                assert_eq!(lo <= x && x <= hi, r.check(x).is_ok(), "{r:?} at {x}");
+            }
+        }
+    }
+
     use super::*;
 
     #[test]
