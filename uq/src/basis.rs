@@ -249,6 +249,38 @@ impl Basis {
         }
     }
 
+    /// Design matrix by columns (`out[k * n + i]` = psi_k(u_i), n = u.len()) at standard-space
+    /// points: the univariate values are tabulated once per input and degree over all points,
+    /// then each column is a product of at most `dims` such rows (vectorised over the points).
+    pub fn design_columns(&self, u: &[Vec<f64>]) -> Vec<f64> {
+        let n = u.len();
+        let w = self.max_degree + 1;
+        let mut table = vec![0.0; self.spaces.len() * w * n];
+        for (i, rec) in self.rec.iter().enumerate() {
+            let base = i * w * n;
+            table[base..base + n].fill(1.0);
+            for (pt, ui) in u.iter().enumerate() {
+                let mut prev = 0.0;
+                let mut cur = 1.0;
+                for (deg, &(a, b)) in rec.iter().enumerate() {
+                    let next = a * ui[i] * cur - b * prev;
+                    prev = cur;
+                    cur = next;
+                    table[base + (deg + 1) * n + pt] = next;
+                }
+            }
+        }
+        let mut out = vec![1.0; self.len() * n];
+        for (k, col) in out.chunks_exact_mut(n.max(1)).enumerate() {
+            for &f in &self.factors[self.offsets[k]..self.offsets[k + 1]] {
+                for (o, &t) in col.iter_mut().zip(&table[f * n..(f + 1) * n]) {
+                    *o *= t;
+                }
+            }
+        }
+        out
+    }
+
     /// Design matrix (row-major, n x len) at standard-space points.
     pub fn design(&self, u: &[Vec<f64>]) -> Vec<f64> {
         let p = self.len();
@@ -343,6 +375,31 @@ mod tests {
                 for k in 0..10 {
                     assert!((v[k] - w[k]).abs() < 1e-12 * v[k].abs().max(1.0));
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn design_by_columns_is_the_transposed_design() {
+        let b = Basis::new(
+            vec![
+                StandardSpace::Gaussian,
+                StandardSpace::Uniform,
+                StandardSpace::Gaussian,
+            ],
+            hyperbolic_index_set(3, 5, 0.7),
+        );
+        let u: Vec<Vec<f64>> = (0..23)
+            .map(|i| {
+                let t = i as f64;
+                vec![(t * 0.7).sin() * 2.0, (t * 0.3).cos(), t * 0.1 - 1.0]
+            })
+            .collect();
+        let (rows, cols) = (b.design(&u), b.design_columns(&u));
+        let (n, p) = (u.len(), b.len());
+        for i in 0..n {
+            for k in 0..p {
+                assert_eq!(rows[i * p + k], cols[k * n + i]);
             }
         }
     }

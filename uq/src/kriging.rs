@@ -4,6 +4,8 @@
 //! with a hybrid global (differential evolution) plus local (COBYLA) optimiser, and batched,
 //! parallel predictions of the mean and variance.
 
+use crate::kriging_likelihood as likelihood;
+use crate::kriging_mean::MeanPredictor;
 use crate::validation::relative_error;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -176,12 +178,12 @@ pub struct KrigingData {
     /// Input means and standard deviations used for standardisation.
     pub shift: Vec<f64>,
     pub scale: Vec<f64>,
-    /// Coordinate differences of all pairs j < i (row-major by pair, then input).
-    diffs: Vec<f64>,
-    /// The same differences input by input (`diffs_by_input[k * pairs + pair]`).
-    diffs_by_input: Vec<f64>,
+    /// Coordinate differences of all pairs j < i (pairs row by row), input by input
+    /// (`diffs_by_input[k * pairs + pair]`), and their squares.
+    pub(crate) diffs_by_input: Vec<f64>,
+    pub(crate) diff2_by_input: Vec<f64>,
     /// [F | y] (n x (p + 1)).
-    fy: DMatrix<f64>,
+    pub(crate) fy: DMatrix<f64>,
 }
 
 impl KrigingData {
@@ -262,17 +264,18 @@ impl KrigingData {
             }
         }
         let pairs = n * (n - 1) / 2;
-        let diffs_by_input = (0..d)
+        let diffs_by_input: Vec<f64> = (0..d)
             .flat_map(|k| (0..pairs).map(move |q| (q, k)))
             .map(|(q, k)| diffs[q * d + k])
             .collect();
+        let diff2_by_input = diffs_by_input.iter().map(|v| v * v).collect();
         let mut fy = DMatrix::zeros(n, p + 1);
         fy.columns_mut(0, p).copy_from(&f);
         fy.column_mut(p).copy_from(&DVector::from_column_slice(y));
         Ok(KrigingData {
             diffs_by_input,
+            diff2_by_input,
             fy,
-            diffs,
             x: xs,
             y: DVector::from_column_slice(y),
             f,
@@ -352,51 +355,19 @@ fn gls(
     nugget0: f64,
     max_nugget: f64,
 ) -> Option<Gls> {
-    let n = data.x.len();
-    let mut nugget = nugget0;
-    let mut r = data.correlation_matrix(kernel, theta, nugget);
-    let chol = loop {
-        match r.clone().cholesky() {
-            Some(c) => break c,
-            None => {
-                let next = if nugget > 0.0 { nugget * 10.0 } else { 1e-12 };
-                if next > max_nugget {
-                    return None;
-                }
-                for i in 0..n {
-                    r[(i, i)] += next - nugget;
-                }
-                nugget = next;
-            }
+    likelihood::with_workspace(|w| {
+        if !likelihood::evaluate(data, kernel, theta, nugget0, max_nugget, w) {
+            return None;
         }
-    };
-    let l = chol.l_dirty();
-    // [F~ | y~] = L^-1 [F | y] in one triangular solve, then GLS by the normal equations of
-    // the whitened trend (p x p, well conditioned for a trend in standardised inputs)
-    let mut fy = data.fy.clone();
-    if !l.solve_lower_triangular_mut(&mut fy) {
-        return None;
-    }
-    let p = data.f.ncols();
-    let ft = fy.columns(0, p);
-    let yt = fy.column(p);
-    let gram = ft.tr_mul(&ft);
-    let rhs = ft.tr_mul(&yt);
-    let beta = gram.cholesky()?.solve(&rhs);
-    let resid = yt - ft * &beta;
-    let sigma2 = resid.norm_squared() / n as f64;
-    if sigma2.is_nan() || sigma2 <= 0.0 || !sigma2.is_finite() {
-        return None;
-    }
-    let logdet: f64 = (0..n).map(|i| l[(i, i)].ln()).sum::<f64>() * 2.0;
-    let nf = n as f64;
-    let ll = -0.5 * (nf * (2.0 * std::f64::consts::PI * sigma2).ln() + logdet + nf);
-    Some(Gls {
-        chol,
-        beta,
-        sigma2,
-        log_likelihood: ll,
-        nugget,
+        let n = data.x.len();
+        let l = DMatrix::from_fn(n, n, |i, j| if j <= i { w.l[i * n + j] } else { 0.0 });
+        Some(Gls {
+            chol: nalgebra::Cholesky::pack_dirty(l),
+            beta: DVector::from_column_slice(&w.beta),
+            sigma2: w.sigma2,
+            log_likelihood: w.log_likelihood,
+            nugget: w.nugget,
+        })
     })
 }
 
@@ -410,7 +381,10 @@ pub fn log_likelihood(
     theta: &[f64],
     nugget: f64,
 ) -> Option<f64> {
-    gls(data, kernel, theta, nugget, nugget.max(1e-4)).map(|g| g.log_likelihood)
+    likelihood::with_workspace(|w| {
+        likelihood::evaluate(data, kernel, theta, nugget, nugget.max(1e-4), w)
+            .then_some(w.log_likelihood)
+    })
 }
 
 /// Concentrated log-likelihood and its gradient with respect to z = ln(theta):
@@ -424,70 +398,13 @@ pub fn log_likelihood_gradient(
     max_nugget: f64,
 ) -> Option<(f64, Vec<f64>)> {
     let theta: Vec<f64> = z.iter().map(|v| v.exp()).collect();
-    let g = gls(data, kernel, &theta, nugget, max_nugget)?;
-    let n = data.x.len();
-    let d = data.dims();
-    let resid = &data.y - &data.f * &g.beta;
-    let alpha = g.chol.solve(&resid);
-    let rinv = g.chol.inverse();
-    let inv: Vec<f64> = theta.iter().map(|t| 1.0 / t).collect();
-    let (c, five) = match kernel.family {
-        MaternFamily::Matern52 => (5f64.sqrt(), true),
-        MaternFamily::Matern32 => (3f64.sqrt(), false),
-    };
-    let mut grad = vec![0.0; d];
-    let mut s = vec![0.0; d];
-    let mut pair = 0;
-    for i in 0..n {
-        for j in 0..i {
-            let w = alpha[i] * alpha[j] / g.sigma2 - rinv[(i, j)];
-            let dif = &data.diffs[pair * d..(pair + 1) * d];
-            pair += 1;
-            match kernel.anisotropy {
-                Anisotropy::Separable => {
-                    let mut poly = 1.0;
-                    let mut sum = 0.0;
-                    for l in 0..d {
-                        s[l] = c * dif[l].abs() * inv[l];
-                        poly *= if five {
-                            1.0 + s[l] + s[l] * s[l] / 3.0
-                        } else {
-                            1.0 + s[l]
-                        };
-                        sum += s[l];
-                    }
-                    let r = poly * (-sum).exp();
-                    for l in 0..d {
-                        let sl = s[l];
-                        let factor = if five {
-                            sl * sl * (1.0 + sl) / (3.0 + 3.0 * sl + sl * sl)
-                        } else {
-                            sl * sl / (1.0 + sl)
-                        };
-                        grad[l] += w * r * factor;
-                    }
-                }
-                Anisotropy::Ellipsoidal => {
-                    let mut h2 = 0.0;
-                    for l in 0..d {
-                        s[l] = dif[l] * inv[l];
-                        h2 += s[l] * s[l];
-                    }
-                    let sh = c * h2.sqrt();
-                    let e = (-sh).exp();
-                    let common = if five {
-                        c * c * (1.0 + sh) / 3.0 * e
-                    } else {
-                        c * c * e
-                    };
-                    for l in 0..d {
-                        grad[l] += w * common * s[l] * s[l];
-                    }
-                }
-            }
+    likelihood::with_workspace(|w| {
+        if !likelihood::evaluate(data, kernel, &theta, nugget, max_nugget, w) {
+            return None;
         }
-    }
-    Some((g.log_likelihood, grad))
+        let g = likelihood::gradient(data, kernel, &theta, w);
+        Some((w.log_likelihood, g))
+    })
 }
 
 /// BFGS on an unconstrained reparametrisation of the box (z = lo + (hi - lo) sigmoid(w)) with
@@ -622,15 +539,8 @@ pub struct Kriging {
     chol_ftrf: DMatrix<f64>,
     /// R^-1 F (n x p).
     rinv_f: DMatrix<f64>,
-    /// standardised training inputs by column (input k at xt[k*n..(k+1)*n])
-    xt: Vec<f64>,
-}
-
-/// Scratch space of the vectorised correlation sums.
-#[derive(Default)]
-struct CorrBuffers {
-    acc: Vec<f64>,
-    poly: Vec<f64>,
+    /// the mean predictor in its fast layout
+    mean: MeanPredictor,
 }
 
 /// Differential evolution (DE/rand/1/bin) in a box, population evaluated in parallel;
@@ -722,10 +632,13 @@ pub fn optimise_theta(
     let upper = vec![hi.ln(); d];
     let cost = |z: &[f64]| -> f64 {
         let theta: Vec<f64> = z.iter().map(|v| v.exp()).collect();
-        match gls(data, kernel, &theta, opts.nugget, opts.max_nugget) {
-            Some(g) => -g.log_likelihood,
-            None => 1e300,
-        }
+        likelihood::with_workspace(|w| {
+            if likelihood::evaluate(data, kernel, &theta, opts.nugget, opts.max_nugget, w) {
+                -w.log_likelihood
+            } else {
+                1e300
+            }
+        })
     };
     let pop = if opts.population == 0 {
         (2 * d).max(12)
@@ -845,13 +758,19 @@ impl Kriging {
             log_likelihood: g.log_likelihood,
             loo: num / den,
             candidates: vec![(kernel.name(), g.log_likelihood, num / den)],
-            gamma,
             chol_l: g.chol.l(),
             chol_ftrf,
             rinv_f,
-            xt: (0..data.dims())
-                .flat_map(|k| data.x.iter().map(move |r| r[k]))
-                .collect(),
+            mean: MeanPredictor::new(
+                &kernel,
+                &data.x,
+                &data.shift,
+                &data.scale,
+                &theta,
+                g.beta.as_slice(),
+                gamma.as_slice(),
+            ),
+            gamma,
             theta,
             data,
         })
@@ -864,85 +783,9 @@ impl Kriging {
             .collect()
     }
 
-    fn mean_with(&self, x: &[f64], inv: &[f64], xs: &mut [f64], corr: &mut CorrBuffers) -> f64 {
-        for (k, (s, v)) in xs.iter_mut().zip(x).enumerate() {
-            *s = (v - self.data.shift[k]) / self.data.scale[k];
-        }
-        // quadratic trend 1, x_i, x_i x_j (i <= j), in the order of `quadratic_trend`
-        let d = xs.len();
-        let mut m = self.beta[0];
-        let mut t = 1;
-        for &v in xs.iter() {
-            m += self.beta[t] * v;
-            t += 1;
-        }
-        for i in 0..d {
-            for j in i..d {
-                m += self.beta[t] * xs[i] * xs[j];
-                t += 1;
-            }
-        }
-        m + self.correlation_dot(xs, inv, corr)
-    }
-
-    /// sum_j gamma_j r(x, x_j), vectorised over the training points (inputs stored by column).
-    fn correlation_dot(&self, xs: &[f64], inv: &[f64], buf: &mut CorrBuffers) -> f64 {
-        let n = self.data.x.len();
-        let (c, five) = match self.kernel.family {
-            MaternFamily::Matern52 => (5f64.sqrt(), true),
-            MaternFamily::Matern32 => (3f64.sqrt(), false),
-        };
-        buf.acc.clear();
-        buf.acc.resize(n, 0.0);
-        buf.poly.clear();
-        buf.poly.resize(n, 1.0);
-        for (k, (&xk, &ik)) in xs.iter().zip(inv).enumerate() {
-            let col = &self.xt[k * n..(k + 1) * n];
-            match self.kernel.anisotropy {
-                Anisotropy::Separable => {
-                    let ck = c * ik;
-                    for ((a, p), &xj) in buf.acc.iter_mut().zip(buf.poly.iter_mut()).zip(col) {
-                        let s = (xk - xj).abs() * ck;
-                        *p *= if five {
-                            1.0 + s + s * s * (1.0 / 3.0)
-                        } else {
-                            1.0 + s
-                        };
-                        *a += s;
-                    }
-                }
-                Anisotropy::Ellipsoidal => {
-                    for (a, &xj) in buf.acc.iter_mut().zip(col) {
-                        let v = (xk - xj) * ik;
-                        *a += v * v;
-                    }
-                }
-            }
-        }
-        let mut m = 0.0;
-        match self.kernel.anisotropy {
-            Anisotropy::Separable => {
-                for ((a, p), g) in buf.acc.iter().zip(&buf.poly).zip(self.gamma.iter()) {
-                    m += g * p * (-a).exp();
-                }
-            }
-            Anisotropy::Ellipsoidal => {
-                for (a, g) in buf.acc.iter().zip(self.gamma.iter()) {
-                    m += g * self.kernel.matern(a.sqrt());
-                }
-            }
-        }
-        m
-    }
-
-    fn inv_theta(&self) -> Vec<f64> {
-        self.theta.iter().map(|t| 1.0 / t).collect()
-    }
-
     /// Prediction mean at one physical point.
     pub fn predict_mean(&self, x: &[f64]) -> f64 {
-        let mut xs = vec![0.0; x.len()];
-        self.mean_with(x, &self.inv_theta(), &mut xs, &mut CorrBuffers::default())
+        self.mean.predict(x)
     }
 
     /// Prediction mean and variance (units of y and y^2) at one physical point, including the
@@ -971,17 +814,15 @@ impl Kriging {
         (mean, var.max(0.0))
     }
 
-    /// Prediction means at many points, in parallel.
+    /// Prediction means at many points, in parallel (blocks of 512 points per task).
     pub fn predict_mean_many(&self, x: &[Vec<f64>]) -> Vec<f64> {
-        let inv = self.inv_theta();
-        let d = self.data.dims();
-        x.par_iter()
-            .with_min_len(256)
-            .map_init(
-                || (vec![0.0; d], CorrBuffers::default()),
-                |(xs, buf), r| self.mean_with(r, &inv, xs, buf),
-            )
-            .collect()
+        let mut out = vec![0.0; x.len()];
+        out.par_chunks_mut(512)
+            .zip(x.par_chunks(512))
+            .for_each_init(Vec::new, |scratch, (o, rows)| {
+                self.mean.predict_into(rows, o, scratch)
+            });
+        out
     }
 
     /// Prediction means and variances at many points, in parallel.

@@ -6,6 +6,8 @@
 //! The design matrix holds an orthonormal polynomial basis whose column 0 is the constant,
 //! which is always kept. LAR works on the other columns, centred and scaled to unit norm.
 
+use crate::fastmath::{columns_dot, dot, dot_lanes, multiversion};
+
 /// Result of a hybrid LARS-OLS fit.
 #[derive(Debug, Clone)]
 pub struct LarsFit {
@@ -20,19 +22,24 @@ pub struct LarsFit {
 }
 
 /// Incremental OLS fit by classical Gram-Schmidt with re-orthogonalisation (CGS2), tracking the
-/// leave-one-out residuals and tr((Psi^T Psi)^-1) of the current active set.
+/// leave-one-out residuals (from the hat-matrix diagonal, updated column by column) and
+/// tr((Psi^T Psi)^-1) of the current active set. Orthonormal columns stored one after the
+/// other in one buffer.
 struct IncrementalOls<'a> {
     y: &'a [f64],
     n: usize,
-    /// orthonormal columns, each of length n
-    q: Vec<Vec<f64>>,
-    /// R^-1 (upper triangular), column-major jagged: rinv[j] has j+1 entries
-    rinv: Vec<Vec<f64>>,
-    /// R columns: r[j] has j+1 entries
-    r: Vec<Vec<f64>>,
+    /// orthonormal columns: column j at q[j * n..(j + 1) * n]
+    q: Vec<f64>,
+    /// R^-1 (upper triangular) by columns, packed: column j (j + 1 entries) at j (j + 1) / 2
+    rinv: Vec<f64>,
     fitted: Vec<f64>,
     leverage: Vec<f64>,
     trace_ginv: f64,
+    /// scratch: the column being orthogonalised, its R column, the new R^-1 column
+    v: Vec<f64>,
+    rcol: Vec<f64>,
+    newcol: Vec<f64>,
+    proj: Vec<f64>,
 }
 
 impl<'a> IncrementalOls<'a> {
@@ -43,62 +50,74 @@ impl<'a> IncrementalOls<'a> {
             n,
             q: Vec::new(),
             rinv: Vec::new(),
-            r: Vec::new(),
             fitted: vec![0.0; n],
             leverage: vec![0.0; n],
             trace_ginv: 0.0,
+            v: vec![0.0; n],
+            rcol: Vec::new(),
+            newcol: Vec::new(),
+            proj: Vec::new(),
         }
     }
 
     /// Adds a column; returns false (and leaves the state unchanged) if it is numerically
     /// dependent on the current ones.
     fn add(&mut self, col: &[f64]) -> bool {
-        let k = self.q.len();
-        let mut v = col.to_vec();
+        let (n, k) = (self.n, self.size());
+        self.v.copy_from_slice(col);
         let norm0 = dot(col, col).sqrt();
-        let mut rcol = vec![0.0; k + 1];
-        // classical Gram-Schmidt, repeated once only if the first pass cancelled most of the
-        // column ("twice is enough", Kahan / Parlett)
+        self.rcol.clear();
+        self.rcol.resize(k + 1, 0.0);
+        // Gram-Schmidt, repeated once only if the first pass cancelled most of the column
+        // ("twice is enough", Kahan / Parlett)
         for pass in 0..2 {
-            for (j, qj) in self.q.iter().enumerate() {
-                let c = dot(qj, &v);
-                rcol[j] += c;
-                axpy(-c, qj, &mut v);
+            // classical Gram-Schmidt pass: c = Q^T v, v -= Q c
+            self.proj.resize(k, 0.0);
+            columns_dot(&self.q, n, None, &self.v, &mut self.proj);
+            subtract_columns(&self.q, n, &self.proj, &mut self.v);
+            for (r, c) in self.rcol.iter_mut().zip(&self.proj) {
+                *r += c;
             }
-            if pass == 0 && dot(&v, &v).sqrt() > 0.5 * norm0 {
+            if pass == 0 && dot(&self.v, &self.v).sqrt() > 0.5 * norm0 {
                 break;
             }
         }
-        let rho = dot(&v, &v).sqrt();
+        let rho = dot(&self.v, &self.v).sqrt();
         if rho.is_nan() || rho <= 1e-10 * norm0.max(1e-300) {
             return false;
         }
-        rcol[k] = rho;
-        v.iter_mut().for_each(|x| *x /= rho);
+        self.rcol[k] = rho;
+        let inv_rho = 1.0 / rho;
+        self.v.iter_mut().for_each(|x| *x *= inv_rho);
         // new last column of R^-1: [-R^-1 r / rho ; 1 / rho]
-        let mut newcol = vec![0.0; k + 1];
-        for (j, rinv_j) in self.rinv.iter().enumerate() {
-            // (R^-1 r)_i = sum_j rinv[i][j] r_j over j >= i ; rinv stored by columns
-            let f = rcol[j] / rho;
-            for (nc, &val) in newcol.iter_mut().zip(rinv_j) {
+        self.newcol.clear();
+        self.newcol.resize(k + 1, 0.0);
+        for j in 0..k {
+            let f = self.rcol[j] * inv_rho;
+            let rinv_j = &self.rinv[j * (j + 1) / 2..(j + 1) * (j + 2) / 2];
+            for (nc, &val) in self.newcol.iter_mut().zip(rinv_j) {
                 *nc -= val * f;
             }
         }
-        newcol[k] = 1.0 / rho;
-        self.trace_ginv += dot(&newcol, &newcol);
-        let qty = dot(&v, self.y);
-        for ((f, l), vi) in self.fitted.iter_mut().zip(self.leverage.iter_mut()).zip(&v) {
+        self.newcol[k] = inv_rho;
+        self.trace_ginv += dot(&self.newcol, &self.newcol);
+        let qty = dot(&self.v, self.y);
+        for ((f, l), vi) in self
+            .fitted
+            .iter_mut()
+            .zip(self.leverage.iter_mut())
+            .zip(&self.v)
+        {
             *f += vi * qty;
             *l += vi * vi;
         }
-        self.q.push(v);
-        self.rinv.push(newcol);
-        self.r.push(rcol);
+        self.q.extend_from_slice(&self.v);
+        self.rinv.extend_from_slice(&self.newcol);
         true
     }
 
     fn size(&self) -> usize {
-        self.q.len()
+        self.q.len() / self.n
     }
 
     /// (plain LOO, corrected LOO), both relative to the sample variance of y.
@@ -125,42 +144,43 @@ impl<'a> IncrementalOls<'a> {
     /// OLS coefficients of the columns added so far (in insertion order): R c = Q^T y.
     fn coefficients(&self) -> Vec<f64> {
         let k = self.size();
-        let qty: Vec<f64> = self.q.iter().map(|q| dot(q, self.y)).collect();
+        let qty: Vec<f64> = self
+            .q
+            .chunks_exact(self.n)
+            .map(|q| dot(q, self.y))
+            .collect();
         // c = R^-1 qty ; rinv stored by columns: c_i = sum_j rinv[j][i] qty_j
         let mut c = vec![0.0; k];
-        for (j, col) in self.rinv.iter().enumerate() {
-            for (i, &v) in col.iter().enumerate() {
-                c[i] += v * qty[j];
+        for (j, &t) in qty.iter().enumerate() {
+            let col = &self.rinv[j * (j + 1) / 2..(j + 1) * (j + 2) / 2];
+            for (ci, &v) in c.iter_mut().zip(col) {
+                *ci += v * t;
             }
         }
         c
     }
 }
 
-/// Dot product with four independent accumulators (lets the compiler vectorise).
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0; 4];
-    let ca = a.chunks_exact(4);
-    let cb = b.chunks_exact(4);
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
+multiversion! {
+    /// v -= sum_k c_k q_k (columns of length n, one after the other).
+    fn subtract_columns(q: &[f64], n: usize, c: &[f64], v: &mut [f64]) -> () {
+        for (qk, &ck) in q.chunks_exact(n).zip(c) {
+            for (vi, &qi) in v.iter_mut().zip(qk) {
+                *vi -= ck * qi;
+            }
         }
     }
-    acc[0] + acc[1] + acc[2] + acc[3] + tail
 }
 
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
+multiversion! {
+    /// u = sum_k w_k x_{a_k} (columns of length n).
+    fn combine_columns(x: &[f64], n: usize, active: &[usize], w: &[f64], u: &mut [f64]) -> () {
+        u.fill(0.0);
+        for (&a, &wk) in active.iter().zip(w) {
+            for (ui, &xi) in u.iter_mut().zip(&x[a * n..(a + 1) * n]) {
+                *ui += wk * xi;
+            }
+        }
     }
 }
 
@@ -180,6 +200,15 @@ impl Default for LarsOptions {
     }
 }
 
+fn check_sizes(entries: usize, n: usize, p: usize, ny: usize) -> Result<(), String> {
+    if entries != n * p || ny != n {
+        return Err(format!(
+            "lars: design has {entries} entries, expected {n} x {p}; y has {ny} entries"
+        ));
+    }
+    Ok(())
+}
+
 /// Hybrid LARS-OLS on design `psi` (row-major, n rows x p columns, column 0 constant) and
 /// responses `y`. Returns an error if the sizes disagree or y has no variance.
 pub fn hybrid_lars(
@@ -189,15 +218,26 @@ pub fn hybrid_lars(
     y: &[f64],
     opts: LarsOptions,
 ) -> Result<LarsFit, String> {
-    if psi.len() != n * p || y.len() != n {
-        return Err(format!(
-            "lars: design has {} entries, expected {} x {}; y has {} entries",
-            psi.len(),
-            n,
-            p,
-            y.len()
-        ));
+    check_sizes(psi.len(), n, p, y.len())?;
+    let mut cols = vec![0.0; n * p];
+    for (i, row) in psi.chunks_exact(p.max(1)).enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            cols[j * n + i] = v;
+        }
     }
+    hybrid_lars_columns(&cols, n, p, y, opts)
+}
+
+/// Hybrid LARS-OLS on a design given column by column (`cols[j * n + i]` = psi_j(x_i),
+/// column 0 constant); otherwise as `hybrid_lars`.
+pub fn hybrid_lars_columns(
+    cols: &[f64],
+    n: usize,
+    p: usize,
+    y: &[f64],
+    opts: LarsOptions,
+) -> Result<LarsFit, String> {
+    check_sizes(cols.len(), n, p, y.len())?;
     if n < 3 || p == 0 {
         return Err(format!(
             "lars: need at least 3 samples and 1 regressor, got n={n}, p={p}"
@@ -208,32 +248,29 @@ pub fn hybrid_lars(
     if var_y.is_nan() || var_y <= 0.0 || !var_y.is_finite() {
         return Err("lars: the responses have no (finite) variance".into());
     }
-    // columns 1..p, centred and normalised
+    let raw = |j: usize| &cols[j * n..(j + 1) * n];
+    // columns 1..p, centred and normalised, one after the other
     let m = p - 1;
-    let mut cols: Vec<Vec<f64>> = Vec::with_capacity(m);
-    let mut raw: Vec<Vec<f64>> = Vec::with_capacity(p);
-    for j in 0..p {
-        raw.push((0..n).map(|i| psi[i * p + j]).collect());
-    }
+    let mut xs = cols[n..].to_vec();
     let mut usable = vec![true; m];
-    for j in 1..p {
-        let c = &raw[j];
-        let mean = c.iter().sum::<f64>() / n as f64;
-        let mut v: Vec<f64> = c.iter().map(|x| x - mean).collect();
-        let nrm = dot(&v, &v).sqrt();
+    for (j, v) in xs.chunks_exact_mut(n).enumerate() {
+        let mean = v.iter().sum::<f64>() / n as f64;
+        v.iter_mut().for_each(|x| *x -= mean);
+        let nrm = dot(v, v).sqrt();
         if nrm > 1e-12 {
-            v.iter_mut().for_each(|x| *x /= nrm);
+            let inv = 1.0 / nrm;
+            v.iter_mut().for_each(|x| *x *= inv);
         } else {
-            usable[j - 1] = false;
+            usable[j] = false;
         }
-        cols.push(v);
     }
+    let col = |j: usize| &xs[j * n..(j + 1) * n];
     let yc: Vec<f64> = y.iter().map(|v| v - ymean).collect();
 
     // OLS tracker with the constant first
     let mut ols = IncrementalOls::new(y);
-    ols.add(&raw[0]);
-    let mut best_support = vec![0usize];
+    ols.add(raw(0));
+    let mut best_len = 1usize;
     let (mut best_loo, mut best_corr) = ols.loo(var_y);
     let mut best_step = 0usize;
     let mut order = vec![0usize];
@@ -242,10 +279,18 @@ pub fn hybrid_lars(
     let patience = ((opts.early_stop_fraction * max_steps as f64).ceil() as usize).max(10);
 
     // LAR state
-    let mut c: Vec<f64> = cols.iter().map(|x| dot(x, &yc)).collect();
+    let mut c = vec![0.0; m];
+    columns_dot(&xs, n, None, &yc, &mut c);
     let mut active: Vec<usize> = Vec::new();
     let mut in_active = vec![false; m];
-    let mut chol: Vec<Vec<f64>> = Vec::new(); // lower-triangular rows of chol(X_A^T X_A)
+    // lower-triangular rows of chol(X_A^T X_A), packed: row i at i (i + 1) / 2
+    let mut chol: Vec<f64> = Vec::new();
+    let (mut xa, mut s, mut z, mut zt) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut u = vec![0.0; n];
+    let mut a = vec![0.0; m];
+    let mut gbuf = vec![0.0; m];
+    // columns that cannot enter: active ones and numerically dependent ones
+    let mut excluded: Vec<bool> = usable.iter().map(|&u| !u).collect();
     let mut step = 0usize;
     let mut next = argmax_abs(&c, &in_active, &usable);
     while let Some(j) = next {
@@ -253,30 +298,32 @@ pub fn hybrid_lars(
             break;
         }
         // Cholesky update for column j
-        let xa: Vec<f64> = active.iter().map(|&a| dot(&cols[a], &cols[j])).collect();
-        let l = forward_sub(&chol, &xa);
-        let d2 = dot(&cols[j], &cols[j]) - dot(&l, &l);
+        xa.resize(active.len(), 0.0);
+        columns_dot(&xs, n, Some(&active), col(j), &mut xa);
+        forward_sub(&chol, &mut xa);
+        let d2 = dot(col(j), col(j)) - dot(&xa, &xa);
         if d2 <= 1e-12 {
             usable[j] = false;
+            excluded[j] = true;
             next = argmax_abs(&c, &in_active, &usable);
             continue;
         }
-        let mut row = l;
-        row.push(d2.sqrt());
-        chol.push(row);
+        chol.extend_from_slice(&xa);
+        chol.push(d2.sqrt());
         active.push(j);
         in_active[j] = true;
+        excluded[j] = true;
         step += 1;
 
         // hybrid OLS score of the new active set
-        if ols.add(&raw[j + 1]) {
+        if ols.add(raw(j + 1)) {
             order.push(j + 1);
             let (loo, corr) = ols.loo(var_y);
             if corr < best_corr {
                 best_corr = corr;
                 best_loo = loo;
                 best_step = step;
-                best_support = order.clone();
+                best_len = order.len();
             }
         }
         if step >= best_step + patience || step >= max_steps {
@@ -284,40 +331,26 @@ pub fn hybrid_lars(
         }
 
         // equiangular direction
-        let cmax = active.iter().map(|&a| c[a].abs()).fold(0.0, f64::max);
-        let s: Vec<f64> = active.iter().map(|&a| c[a].signum()).collect();
-        let z = chol_solve(&chol, &s);
+        let cmax = active.iter().map(|&k| c[k].abs()).fold(0.0, f64::max);
+        s.clear();
+        s.extend(active.iter().map(|&k| c[k].signum()));
+        z.clone_from(&s);
+        chol_solve(&chol, &mut z, &mut zt);
         let sz = dot(&s, &z);
         if sz.is_nan() || sz <= 0.0 {
             break;
         }
         let aa = 1.0 / sz.sqrt();
-        let mut u = vec![0.0; n];
-        for (k, &a) in active.iter().enumerate() {
-            axpy(aa * z[k], &cols[a], &mut u);
-        }
-        let a: Vec<f64> = cols
-            .iter()
-            .enumerate()
-            .map(|(jj, col)| {
-                if in_active[jj] || !usable[jj] {
-                    0.0
-                } else {
-                    dot(col, &u)
-                }
-            })
-            .collect();
+        z.iter_mut().for_each(|v| *v *= aa);
+        combine_columns(&xs, n, &active, &z, &mut u);
+        columns_dot(&xs, n, None, &u, &mut a);
+        step_lengths(&c, &a, &excluded, cmax, aa, &mut gbuf);
         let mut gamma = f64::INFINITY;
         let mut arg = None;
-        for jj in 0..m {
-            if in_active[jj] || !usable[jj] {
-                continue;
-            }
-            for g in [(cmax - c[jj]) / (aa - a[jj]), (cmax + c[jj]) / (aa + a[jj])] {
-                if g > 1e-14 && g < gamma {
-                    gamma = g;
-                    arg = Some(jj);
-                }
+        for (jj, &g) in gbuf.iter().enumerate() {
+            if g < gamma {
+                gamma = g;
+                arg = Some(jj);
             }
         }
         if arg.is_none() {
@@ -337,8 +370,8 @@ pub fn hybrid_lars(
     // final OLS on the best support
     let mut fin = IncrementalOls::new(y);
     let mut kept = Vec::new();
-    for &j in &best_support {
-        if fin.add(&raw[j]) {
+    for &j in &order[..best_len] {
+        if fin.add(raw(j)) {
             kept.push(j);
         }
     }
@@ -353,6 +386,22 @@ pub fn hybrid_lars(
     })
 }
 
+multiversion! {
+    /// LAR step length at which each candidate column's correlation reaches the active ones':
+    /// the smallest of (cmax - c_j) / (aa - a_j) and (cmax + c_j) / (aa + a_j) above 1e-14,
+    /// infinity for excluded columns (branch-free, vectorised).
+    fn step_lengths(c: &[f64], a: &[f64], excluded: &[bool], cmax: f64, aa: f64, out: &mut [f64]) -> () {
+        for (((o, &cj), &aj), &ex) in out.iter_mut().zip(c).zip(a).zip(excluded) {
+            let g1 = (cmax - cj) / (aa - aj);
+            let g2 = (cmax + cj) / (aa + aj);
+            let g1 = if g1 > 1e-14 { g1 } else { f64::INFINITY };
+            let g2 = if g2 > 1e-14 { g2 } else { f64::INFINITY };
+            let g = if g2 < g1 { g2 } else { g1 };
+            *o = if ex { f64::INFINITY } else { g };
+        }
+    }
+}
+
 fn argmax_abs(c: &[f64], in_active: &[bool], usable: &[bool]) -> Option<usize> {
     let mut best = None;
     let mut bv = -1.0;
@@ -365,32 +414,30 @@ fn argmax_abs(c: &[f64], in_active: &[bool], usable: &[bool]) -> Option<usize> {
     best
 }
 
-/// Solves L x = b for lower-triangular L given by rows.
-fn forward_sub(l: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
-    let mut x = vec![0.0; b.len()];
-    for i in 0..b.len() {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * x[k];
-        }
-        x[i] = s / l[i][i];
+/// Solves L x = b in place for lower-triangular L given by packed rows (row i at i (i+1)/2).
+fn forward_sub(l: &[f64], x: &mut [f64]) {
+    for i in 0..x.len() {
+        let row = &l[i * (i + 1) / 2..(i + 1) * (i + 2) / 2];
+        let s = x[i] - dot_lanes(&row[..i], &x[..i]);
+        x[i] = s / row[i];
     }
-    x
 }
 
-/// Solves L L^T x = b.
-fn chol_solve(l: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
-    let y = forward_sub(l, b);
-    let n = y.len();
-    let mut x = vec![0.0; n];
+/// Solves L L^T x = b in place (`tmp` is scratch).
+fn chol_solve(l: &[f64], x: &mut [f64], tmp: &mut Vec<f64>) {
+    forward_sub(l, x);
+    let n = x.len();
+    // back substitution with L^T, row by row of L (axpy form)
+    tmp.clear();
+    tmp.extend_from_slice(x);
     for i in (0..n).rev() {
-        let mut s = y[i];
-        for k in i + 1..n {
-            s -= l[k][i] * x[k];
+        let row = &l[i * (i + 1) / 2..(i + 1) * (i + 2) / 2];
+        let xi = tmp[i] / row[i];
+        x[i] = xi;
+        for (t, &lk) in tmp[..i].iter_mut().zip(&row[..i]) {
+            *t -= lk * xi;
         }
-        x[i] = s / l[i][i];
     }
-    x
 }
 
 #[cfg(test)]

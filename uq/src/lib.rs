@@ -4,9 +4,13 @@
 
 pub mod basis;
 pub mod command;
+mod dense;
+mod fastmath;
 pub mod input;
 pub mod kde;
 pub mod kriging;
+mod kriging_likelihood;
+mod kriging_mean;
 pub mod lars;
 pub mod lhs;
 pub mod pce;

@@ -1,0 +1,172 @@
+//! The Kriging mean predictor m(x) = f(x)^T beta + sum_j gamma_j r(x, x_j) on its own, laid
+//! out for speed: training inputs stored input by input and pre-multiplied by c / theta_k
+//! (c = sqrt 5 or sqrt 3), so that a kernel value costs one square root (ellipsoidal) and one
+//! vectorised exponential per training point, without a division; no allocation per point.
+
+use crate::fastmath::{dot_lanes, exp_neg, multiversion};
+use crate::kriging::{Anisotropy, Kernel, MaternFamily};
+
+/// What the mean predictor needs from a fitted Kriging model.
+#[derive(Debug, Clone)]
+pub(crate) struct MeanPredictor {
+    five: bool,
+    ellipsoidal: bool,
+    /// standardisation of the physical inputs
+    shift: Vec<f64>,
+    scale: Vec<f64>,
+    /// c / theta_k
+    w: Vec<f64>,
+    /// training inputs in kernel units: input k at cols[k * n..(k + 1) * n]
+    cols: Vec<f64>,
+    beta: Vec<f64>,
+    gamma: Vec<f64>,
+}
+
+impl MeanPredictor {
+    /// From the standardised training inputs (rows), correlation lengths, trend coefficients
+    /// (quadratic trend in the order of `quadratic_trend`) and weights gamma = R^-1 (y - F beta).
+    pub(crate) fn new(
+        kernel: &Kernel,
+        x: &[Vec<f64>],
+        shift: &[f64],
+        scale: &[f64],
+        theta: &[f64],
+        beta: &[f64],
+        gamma: &[f64],
+    ) -> Self {
+        let c = match kernel.family {
+            MaternFamily::Matern52 => 5f64.sqrt(),
+            MaternFamily::Matern32 => 3f64.sqrt(),
+        };
+        let w: Vec<f64> = theta.iter().map(|t| c / t).collect();
+        let cols = (0..w.len())
+            .flat_map(|k| x.iter().map(move |r| r[k]))
+            .enumerate()
+            .map(|(i, v)| v * w[i / x.len()])
+            .collect();
+        MeanPredictor {
+            five: kernel.family == MaternFamily::Matern52,
+            ellipsoidal: kernel.anisotropy == Anisotropy::Ellipsoidal,
+            shift: shift.to_vec(),
+            scale: scale.to_vec(),
+            w,
+            cols,
+            beta: beta.to_vec(),
+            gamma: gamma.to_vec(),
+        }
+    }
+
+    /// Scratch length `predict_into` needs.
+    fn scratch_len(&self) -> usize {
+        2 * self.gamma.len() + 2 * self.w.len()
+    }
+
+    /// Means at physical points `x` written into `out` (same length).
+    pub(crate) fn predict_into(&self, x: &[Vec<f64>], out: &mut [f64], scratch: &mut Vec<f64>) {
+        scratch.resize(self.scratch_len(), 0.0);
+        predict_block(self, x, out, scratch);
+    }
+
+    /// Mean at one physical point.
+    pub(crate) fn predict(&self, x: &[f64]) -> f64 {
+        let mut out = [0.0];
+        self.predict_into(&[x.to_vec()], &mut out, &mut Vec::new());
+        out[0]
+    }
+}
+
+multiversion! {
+    fn predict_block(m: &MeanPredictor, x: &[Vec<f64>], out: &mut [f64], scratch: &mut [f64]) -> () {
+        match (m.ellipsoidal, m.five) {
+            (true, true) => predict_points::<true, true>(m, x, out, scratch),
+            (true, false) => predict_points::<true, false>(m, x, out, scratch),
+            (false, true) => predict_points::<false, true>(m, x, out, scratch),
+            (false, false) => predict_points::<false, false>(m, x, out, scratch),
+        }
+    }
+}
+
+#[inline(always)]
+fn predict_points<const ELL: bool, const FIVE: bool>(
+    m: &MeanPredictor,
+    x: &[Vec<f64>],
+    out: &mut [f64],
+    scratch: &mut [f64],
+) {
+    let n = m.gamma.len();
+    let d = m.w.len();
+    let (acc, rest) = scratch.split_at_mut(n);
+    let (poly, rest) = rest.split_at_mut(n);
+    let (xs, p) = rest.split_at_mut(d);
+    for (o, r) in out.iter_mut().zip(x) {
+        for k in 0..d {
+            xs[k] = (r[k] - m.shift[k]) / m.scale[k];
+            p[k] = xs[k] * m.w[k];
+        }
+        // quadratic trend 1, x_i, x_i x_j (i <= j)
+        let mut mean = m.beta[0];
+        let mut t = 1;
+        for &v in xs.iter() {
+            mean += m.beta[t] * v;
+            t += 1;
+        }
+        for i in 0..d {
+            for j in i..d {
+                mean += m.beta[t] * xs[i] * xs[j];
+                t += 1;
+            }
+        }
+        kernel_values::<ELL, FIVE>(&m.cols, p, acc, poly);
+        *o = mean + dot_lanes(&m.gamma, acc);
+    }
+}
+
+/// Matern polynomial factor at scaled distance s.
+#[inline(always)]
+fn matern_poly<const FIVE: bool>(s: f64) -> f64 {
+    if FIVE {
+        1.0 + s + s * s * (1.0 / 3.0)
+    } else {
+        1.0 + s
+    }
+}
+
+/// acc[j] = r(p, x_j) for every training point (p and `cols` in kernel units).
+#[inline(always)]
+fn kernel_values<const ELL: bool, const FIVE: bool>(
+    cols: &[f64],
+    p: &[f64],
+    acc: &mut [f64],
+    poly: &mut [f64],
+) {
+    let n = acc.len();
+    acc.fill(0.0);
+    if ELL {
+        for (k, &pk) in p.iter().enumerate() {
+            for (a, &xj) in acc.iter_mut().zip(&cols[k * n..(k + 1) * n]) {
+                let v = pk - xj;
+                *a += v * v;
+            }
+        }
+        for a in acc.iter_mut() {
+            let s = a.sqrt();
+            *a = matern_poly::<FIVE>(s) * exp_neg(-s);
+        }
+    } else {
+        poly.fill(1.0);
+        for (k, &pk) in p.iter().enumerate() {
+            for ((a, q), &xj) in acc
+                .iter_mut()
+                .zip(poly.iter_mut())
+                .zip(&cols[k * n..(k + 1) * n])
+            {
+                let s = (pk - xj).abs();
+                *q *= matern_poly::<FIVE>(s);
+                *a += s;
+            }
+        }
+        for (a, q) in acc.iter_mut().zip(poly.iter()) {
+            *a = q * exp_neg(-*a);
+        }
+    }
+}
