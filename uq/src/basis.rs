@@ -253,6 +253,13 @@ impl Basis {
     /// points: the univariate values are tabulated once per input and degree over all points,
     /// then each column is a product of at most `dims` such rows (vectorised over the points).
     pub fn design_columns(&self, u: &[Vec<f64>]) -> Vec<f64> {
+        let mut out = Vec::new();
+        self.design_columns_into(u, &mut out);
+        out
+    }
+
+    /// `design_columns` into a reused buffer.
+    pub fn design_columns_into(&self, u: &[Vec<f64>], out: &mut Vec<f64>) {
         let n = u.len();
         let w = self.max_degree + 1;
         let mut table = vec![0.0; self.spaces.len() * w * n];
@@ -270,7 +277,8 @@ impl Basis {
                 }
             }
         }
-        let mut out = vec![1.0; self.len() * n];
+        out.clear();
+        out.resize(self.len() * n, 1.0);
         for (k, col) in out.chunks_exact_mut(n.max(1)).enumerate() {
             for &f in &self.factors[self.offsets[k]..self.offsets[k + 1]] {
                 for (o, &t) in col.iter_mut().zip(&table[f * n..(f + 1) * n]) {
@@ -278,7 +286,6 @@ impl Basis {
                 }
             }
         }
-        out
     }
 
     /// Design matrix (row-major, n x len) at standard-space points.

@@ -82,9 +82,9 @@ pub fn exp_neg(x: f64) -> f64 {
     if x < -708.0 { 0.0 } else { p * scale }
 }
 
-/// Dot product with sixteen independent accumulators (element i goes to lane i mod 16),
-/// summed lane by lane at the end: a fixed order that the compiler maps onto two AVX-512,
-/// four AVX2 or eight SSE2 registers (independent dependency chains).
+/// Dot product with sixteen independent accumulators (element i goes to lane i mod 16; the
+/// main loop maps onto two AVX-512, four AVX2 or eight SSE2 registers), lanes reduced by a
+/// fixed pairwise tree, then the tail added in order.
 #[inline(always)]
 pub fn dot_lanes(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
@@ -96,11 +96,35 @@ pub fn dot_lanes(a: &[f64], b: &[f64]) -> f64 {
             acc[k] += x[k] * y[k];
         }
     }
-    let mut s = 0.0;
-    for v in acc {
-        s += v;
+    reduce16(&acc) + ra.iter().zip(rb).fold(0.0, |t, (x, y)| t + x * y)
+}
+
+/// Sum with the lanes and order of `dot_lanes`.
+#[inline(always)]
+pub fn sum_lanes16(a: &[f64]) -> f64 {
+    let (ca, ra) = a.as_chunks::<16>();
+    let mut acc = [0.0f64; 16];
+    for x in ca {
+        for k in 0..16 {
+            acc[k] += x[k];
+        }
     }
-    s + ra.iter().zip(rb).fold(0.0, |t, (x, y)| t + x * y)
+    reduce16(&acc) + ra.iter().fold(0.0, |t, x| t + x)
+}
+
+/// Pairwise sum of sixteen lanes: (k, k + 8), then (k, k + 4), (k, k + 2), (0, 1). Kept out of
+/// line: inlined, it makes the compiler pick narrow registers for the loops that feed it.
+#[inline(never)]
+fn reduce16(acc: &[f64; 16]) -> f64 {
+    let mut v8 = [0.0f64; 8];
+    for k in 0..8 {
+        v8[k] = acc[k] + acc[k + 8];
+    }
+    let mut v4 = [0.0f64; 4];
+    for k in 0..4 {
+        v4[k] = v8[k] + v8[k + 4];
+    }
+    (v4[0] + v4[2]) + (v4[1] + v4[3])
 }
 
 multiversion! {
@@ -159,6 +183,30 @@ mod tests {
     }
 
     #[test]
+    fn panel_dots_match_column_dots() {
+        for (n, m) in [(1usize, 1usize), (7, 9), (160, 17), (13, 8)] {
+            let mut p = Panels::new(n);
+            let cols: Vec<Vec<f64>> = (0..m)
+                .map(|j| {
+                    (0..n)
+                        .map(|i| ((i * 3 + j * 5) as f64 * 0.21).sin())
+                        .collect()
+                })
+                .collect();
+            for c in &cols {
+                p.push(c);
+            }
+            let u: Vec<f64> = (0..n).map(|i| (i as f64 * 0.13).cos()).collect();
+            let mut out = vec![0.0; m];
+            p.dot_all(&u, &mut out);
+            for (c, o) in cols.iter().zip(&out) {
+                let plain: f64 = c.iter().zip(&u).map(|(a, b)| a * b).sum();
+                assert!((o - plain).abs() < 1e-13 * (1.0 + plain.abs()));
+            }
+        }
+    }
+
+    #[test]
     fn lane_dot_matches_a_plain_sum() {
         for n in [0usize, 1, 7, 8, 9, 31, 160] {
             let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
@@ -166,6 +214,84 @@ mod tests {
             let plain: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
             assert!((dot(&a, &b) - plain).abs() < 1e-13 * (1.0 + plain.abs()));
             assert_eq!(dot(&a, &b), dot_lanes(&a, &b));
+        }
+    }
+}
+
+/// Columns of equal length n stored in panels of eight: panel b holds columns 8b..8b+8 row by
+/// row (`data[(b * n + i) * 8 + l]` = element i of column 8b + l; missing columns are zero).
+/// Dot products of all columns with one vector then vectorise across the columns, with no
+/// horizontal reduction.
+#[derive(Debug, Clone, Default)]
+pub struct Panels {
+    n: usize,
+    cols: usize,
+    data: Vec<f64>,
+}
+
+impl Panels {
+    /// Empty, for columns of length n.
+    pub fn new(n: usize) -> Self {
+        Panels {
+            n,
+            cols: 0,
+            data: Vec::new(),
+        }
+    }
+
+    /// Removes every column (keeps the allocation) and sets the column length.
+    pub fn reset(&mut self, n: usize) {
+        self.n = n;
+        self.cols = 0;
+        self.data.clear();
+    }
+
+    /// Appends a column (length n).
+    pub fn push(&mut self, col: &[f64]) {
+        let (n, l) = (self.n, self.cols % 8);
+        if l == 0 {
+            self.data.resize(self.data.len() + 8 * n, 0.0);
+        }
+        let base = (self.cols / 8) * 8 * n;
+        for (i, &v) in col[..n].iter().enumerate() {
+            self.data[base + i * 8 + l] = v;
+        }
+        self.cols += 1;
+    }
+
+    /// out[j] = column_j . u for every column j (out has `len()` entries).
+    pub fn dot_all(&self, u: &[f64], out: &mut [f64]) {
+        panel_dots(&self.data, self.n, u, out);
+    }
+}
+
+multiversion! {
+    /// Dot products of panel columns with u: per column, four partial sums over i mod 4
+    /// combined as (s0 + s1) + (s2 + s3), the rows past the last multiple of four added to s0.
+    fn panel_dots(data: &[f64], n: usize, u: &[f64], out: &mut [f64]) -> () {
+        let u = &u[..n];
+        let full = n - n % 4;
+        for (panel, o) in data.chunks_exact(8 * n).zip(out.chunks_mut(8)) {
+            let (rows, _) = panel.as_chunks::<8>();
+            let mut acc = [[0.0f64; 8]; 4];
+            for (g, ug) in rows[..full].chunks_exact(4).zip(u[..full].chunks_exact(4)) {
+                for r in 0..4 {
+                    for l in 0..8 {
+                        acc[r][l] += ug[r] * g[r][l];
+                    }
+                }
+            }
+            for (row, &ui) in rows[full..].iter().zip(&u[full..]) {
+                for l in 0..8 {
+                    acc[0][l] += ui * row[l];
+                }
+            }
+            let mut s = [0.0f64; 8];
+            for l in 0..8 {
+                s[l] = (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]);
+            }
+            let k = o.len();
+            o.copy_from_slice(&s[..k]);
         }
     }
 }

@@ -6,7 +6,7 @@
 //! The design matrix holds an orthonormal polynomial basis whose column 0 is the constant,
 //! which is always kept. LAR works on the other columns, centred and scaled to unit norm.
 
-use crate::fastmath::{columns_dot, dot, dot_lanes, multiversion};
+use crate::fastmath::{Panels, columns_dot, dot, dot_lanes, multiversion, sum_lanes16};
 
 /// Result of a hybrid LARS-OLS fit.
 #[derive(Debug, Clone)]
@@ -28,8 +28,9 @@ pub struct LarsFit {
 struct IncrementalOls<'a> {
     y: &'a [f64],
     n: usize,
-    /// orthonormal columns: column j at q[j * n..(j + 1) * n]
+    /// orthonormal columns: column j at q[j * n..(j + 1) * n], and the same in panels
     q: Vec<f64>,
+    qp: Panels,
     /// R^-1 (upper triangular) by columns, packed: column j (j + 1 entries) at j (j + 1) / 2
     rinv: Vec<f64>,
     fitted: Vec<f64>,
@@ -49,6 +50,7 @@ impl<'a> IncrementalOls<'a> {
             y,
             n,
             q: Vec::new(),
+            qp: Panels::new(n),
             rinv: Vec::new(),
             fitted: vec![0.0; n],
             leverage: vec![0.0; n],
@@ -73,7 +75,7 @@ impl<'a> IncrementalOls<'a> {
         for pass in 0..2 {
             // classical Gram-Schmidt pass: c = Q^T v, v -= Q c
             self.proj.resize(k, 0.0);
-            columns_dot(&self.q, n, None, &self.v, &mut self.proj);
+            self.qp.dot_all(&self.v, &mut self.proj);
             subtract_columns(&self.q, n, &self.proj, &mut self.v);
             for (r, c) in self.rcol.iter_mut().zip(&self.proj) {
                 *r += c;
@@ -112,6 +114,7 @@ impl<'a> IncrementalOls<'a> {
             *l += vi * vi;
         }
         self.q.extend_from_slice(&self.v);
+        self.qp.push(&self.v);
         self.rinv.extend_from_slice(&self.newcol);
         true
     }
@@ -200,6 +203,13 @@ impl Default for LarsOptions {
     }
 }
 
+thread_local! {
+    /// The centred design of the last fit on this thread, kept for its allocation.
+    static CENTRED: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The same columns in panels (for X^T u).
+    static PANELS: std::cell::RefCell<Panels> = std::cell::RefCell::new(Panels::new(0));
+}
+
 fn check_sizes(entries: usize, n: usize, p: usize, ny: usize) -> Result<(), String> {
     if entries != n * p || ny != n {
         return Err(format!(
@@ -251,10 +261,12 @@ pub fn hybrid_lars_columns(
     let raw = |j: usize| &cols[j * n..(j + 1) * n];
     // columns 1..p, centred and normalised, one after the other
     let m = p - 1;
-    let mut xs = cols[n..].to_vec();
+    let mut xs = CENTRED.with(|b| std::mem::take(&mut *b.borrow_mut()));
+    xs.clear();
+    xs.extend_from_slice(&cols[n..]);
     let mut usable = vec![true; m];
     for (j, v) in xs.chunks_exact_mut(n).enumerate() {
-        let mean = v.iter().sum::<f64>() / n as f64;
+        let mean = sum_lanes16(v) / n as f64;
         v.iter_mut().for_each(|x| *x -= mean);
         let nrm = dot(v, v).sqrt();
         if nrm > 1e-12 {
@@ -265,6 +277,11 @@ pub fn hybrid_lars_columns(
         }
     }
     let col = |j: usize| &xs[j * n..(j + 1) * n];
+    let mut panels = PANELS.with(|b| std::mem::take(&mut *b.borrow_mut()));
+    panels.reset(n);
+    for v in xs.chunks_exact(n) {
+        panels.push(v);
+    }
     let yc: Vec<f64> = y.iter().map(|v| v - ymean).collect();
 
     // OLS tracker with the constant first
@@ -280,7 +297,7 @@ pub fn hybrid_lars_columns(
 
     // LAR state
     let mut c = vec![0.0; m];
-    columns_dot(&xs, n, None, &yc, &mut c);
+    panels.dot_all(&yc, &mut c);
     let mut active: Vec<usize> = Vec::new();
     let mut in_active = vec![false; m];
     // lower-triangular rows of chol(X_A^T X_A), packed: row i at i (i + 1) / 2
@@ -343,7 +360,7 @@ pub fn hybrid_lars_columns(
         let aa = 1.0 / sz.sqrt();
         z.iter_mut().for_each(|v| *v *= aa);
         combine_columns(&xs, n, &active, &z, &mut u);
-        columns_dot(&xs, n, None, &u, &mut a);
+        panels.dot_all(&u, &mut a);
         step_lengths(&c, &a, &excluded, cmax, aa, &mut gbuf);
         let mut gamma = f64::INFINITY;
         let mut arg = None;
@@ -376,6 +393,8 @@ pub fn hybrid_lars_columns(
         }
     }
     let coef = fin.coefficients();
+    CENTRED.with(|b| *b.borrow_mut() = xs);
+    PANELS.with(|b| *b.borrow_mut() = panels);
     let mut pairs: Vec<(usize, f64)> = kept.into_iter().zip(coef).collect();
     pairs.sort_by_key(|p| p.0);
     Ok(LarsFit {

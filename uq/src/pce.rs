@@ -10,6 +10,10 @@ use crate::lars::{LarsFit, LarsOptions, hybrid_lars_columns};
 use rayon::prelude::*;
 use serde::Serialize;
 
+thread_local! {
+    static DESIGN: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Options of the adaptive sparse PCE.
 #[derive(Debug, Clone)]
 pub struct PceOptions {
@@ -154,8 +158,12 @@ impl Pce {
                 .into_par_iter()
                 .map(|idx| {
                     let full = Basis::new(spaces.clone(), idx);
-                    let psi = full.design_columns(&u);
-                    let fit = hybrid_lars_columns(&psi, n, full.len(), y, opts.lars)?;
+                    // the design buffer is reused by the thread (no page faults per candidate)
+                    let fit = DESIGN.with(|buf| {
+                        let psi = &mut buf.borrow_mut();
+                        full.design_columns_into(&u, psi);
+                        hybrid_lars_columns(psi, n, full.len(), y, opts.lars)
+                    })?;
                     let indices = fit
                         .support
                         .iter()
