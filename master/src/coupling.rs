@@ -20,9 +20,6 @@ struct UnitPlan {
     out_values: Vec<f64>,
     in_handles: Vec<VarHandle>,
     in_values: Vec<f64>,
-    /// The input values last set (NaN before the first set: NaN equals nothing, so the first
-    /// step always sets).
-    in_sent: Vec<f64>,
 }
 
 /// Recorded signals: `time` (s) and one column per probe, sampled at t_k, k = 0..=n.
@@ -78,7 +75,6 @@ impl Coupling {
                 out_values: Vec::new(),
                 in_handles: Vec::new(),
                 in_values: Vec::new(),
-                in_sent: Vec::new(),
             })
             .collect();
         let read_slot = |plans: &mut Vec<UnitPlan>, port: &Port| -> Result<Slot> {
@@ -107,7 +103,6 @@ impl Coupling {
             let handle = units[dst].input(c.to.var)?;
             plans[dst].in_handles.push(handle);
             plans[dst].in_values.push(f64::NAN);
-            plans[dst].in_sent.push(f64::NAN);
             routes.push((src, dst, plans[dst].in_handles.len() - 1));
         }
         let mut probe_slots = Vec::with_capacity(probes.len());
@@ -161,18 +156,12 @@ impl Coupling {
             for &(src, dst, i) in &self.routes {
                 self.plans[dst].in_values[i] = self.plans[src.unit].out_values[src.index];
             }
-            // An input keeps its value until it is set again (FMI 2.0 section 4.2.1), so a unit
-            // whose inputs did not change since the last set is not called (the controller's
-            // command changes once per control interval, every fourth step).
-            for (unit, plan) in self.units.iter_mut().zip(&mut self.plans) {
-                let changed = (plan.in_values.iter().zip(&plan.in_sent))
-                    .any(|(now, sent)| now.to_bits() != sent.to_bits());
-                if changed {
+            for (unit, plan) in self.units.iter_mut().zip(&self.plans) {
+                if !plan.in_handles.is_empty() {
                     unit.set_inputs(&plan.in_handles, &plan.in_values)
                         .with_context(|| {
                             format!("setting the inputs of {} at t = {t} s", unit.name())
                         })?;
-                    plan.in_sent.copy_from_slice(&plan.in_values);
                 }
             }
             for unit in &mut self.units {
@@ -278,57 +267,6 @@ pub(crate) mod tests {
             assert_eq!(*bk, 2.0 * ((k - 2) * (k - 2)) as f64);
         }
         assert_eq!(&b[..2], &[0.0, 0.0]);
-    }
-
-    /// Counts the calls that set its input.
-    struct SetCounter {
-        sets: std::sync::Arc<std::sync::atomic::AtomicUsize>,
-    }
-
-    impl Substructure for SetCounter {
-        fn name(&self) -> &str {
-            "counter"
-        }
-        fn input(&self, var: &str) -> Result<VarHandle> {
-            resolve("counter", "input", &["u"], var)
-        }
-        fn output(&self, var: &str) -> Result<VarHandle> {
-            resolve("counter", "output", &[], var)
-        }
-        fn set_inputs(&mut self, _: &[VarHandle], _: &[f64]) -> Result<()> {
-            self.sets.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            Ok(())
-        }
-        fn get_outputs(&mut self, _: &[VarHandle], _: &mut [f64]) -> Result<()> {
-            Ok(())
-        }
-        fn step(&mut self, _: f64, _: f64) -> Result<()> {
-            Ok(())
-        }
-    }
-
-    #[test]
-    fn inputs_are_set_only_when_they_change() {
-        // Ground motion at steps 0-7: 1, 1, 1, 2, 2, -0.0, 0.0, 0.0: the value changes (bit for
-        // bit, so -0.0 to 0.0 counts) four times, counting the first set.
-        let e = crate::excitation::Excitation {
-            step: 1.0,
-            accel: vec![1.0, 1.0, 1.0, 2.0, 2.0, -0.0, 0.0, 0.0, 0.0],
-        };
-        let sets = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
-        let units: Vec<Box<dyn Substructure>> = vec![
-            Box::new(crate::substructure::GroundMotionUnit::new(&e)),
-            Box::new(SetCounter { sets: sets.clone() }),
-        ];
-        let conns = [Connection {
-            from: port("ground", "a_g"),
-            to: port("counter", "u"),
-        }];
-        Coupling::new(units, &conns, &[])
-            .unwrap()
-            .run(8, 1.0)
-            .unwrap();
-        assert_eq!(sets.load(std::sync::atomic::Ordering::Relaxed), 4);
     }
 
     #[test]
