@@ -793,12 +793,13 @@ impl Kriging {
     pub fn predict(&self, x: &[f64]) -> (f64, f64) {
         let xs = self.standardise(x);
         let f = DVector::from_vec(quadratic_trend(&xs));
+        let inv: Vec<f64> = self.theta.iter().map(|t| 1.0 / t).collect();
         let r = DVector::from_iterator(
             self.data.x.len(),
-            self.data
-                .x
-                .iter()
-                .map(|xi| self.kernel.correlation(&xs, xi, &self.theta)),
+            self.data.x.iter().map(|xi| {
+                self.kernel
+                    .correlation_scaled(xs.iter().zip(xi).map(|(a, b)| a - b), &inv)
+            }),
         );
         let mean = f.dot(&DVector::from_column_slice(&self.beta)) + r.dot(&self.gamma);
         let v = self

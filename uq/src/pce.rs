@@ -9,6 +9,7 @@ use crate::input::{Inputs, StandardMap};
 use crate::lars::{LarsFit, LarsOptions, hybrid_lars_columns};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::{Arc, Mutex, OnceLock};
 
 thread_local! {
     static DESIGN: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
@@ -107,102 +108,84 @@ impl Pce {
             .iter()
             .map(|m| m.distribution.standard_space())
             .collect();
-        // every q-norm runs its own degree search, stopped after `patience` degrees in a row
-        // worse than its best; the searches advance together, one degree per round, and the
-        // distinct candidate bases of a round are fitted once each, in parallel (for a given
-        // degree the sets grow with q and often coincide, e.g. all q at degree 1)
-        struct Search {
-            q: f64,
-            best: f64,
-            worse: usize,
-            done: bool,
-            out: Vec<Pce>,
-        }
-        let mut searches: Vec<Search> = opts
+        // every q-norm runs its own degree search (in parallel), stopped after `patience`
+        // degrees in a row worse than its best; a candidate basis met by several searches
+        // (for a given degree the sets grow with q and often coincide, e.g. all q at degree
+        // 1) is fitted once, by the first search that needs it, and shared
+        type Fit = Result<(Basis, LarsFit), String>;
+        type Cell = Arc<OnceLock<Fit>>;
+        let cache: Mutex<Vec<(Vec<Vec<u32>>, Cell)>> = Mutex::new(Vec::new());
+        let shared_cell = |idx: &[Vec<u32>]| -> Cell {
+            let mut c = cache.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some((_, cell)) = c.iter().find(|(k, _)| k.as_slice() == idx) {
+                return cell.clone();
+            }
+            let cell = Arc::new(OnceLock::new());
+            c.push((idx.to_vec(), cell.clone()));
+            cell
+        };
+        let fit_of = |idx: &[Vec<u32>]| -> Fit {
+            let full = Basis::new(spaces.clone(), idx.to_vec());
+            // the design buffer is reused by the thread (no page faults per candidate)
+            let fit = DESIGN.with(|buf| {
+                let psi = &mut buf.borrow_mut();
+                full.design_columns_into(&u, psi);
+                hybrid_lars_columns(psi, n, full.len(), y, opts.lars)
+            })?;
+            let indices = fit
+                .support
+                .iter()
+                .map(|&j| full.indices[j].clone())
+                .collect();
+            Ok((Basis::new(spaces.clone(), indices), fit))
+        };
+        let runs: Vec<Result<Vec<Pce>, String>> = opts
             .q_norms
-            .iter()
-            .map(|&q| Search {
-                q,
-                best: f64::INFINITY,
-                worse: 0,
-                done: false,
-                out: Vec::new(),
+            .par_iter()
+            .map(|&q| {
+                let mut out: Vec<Pce> = Vec::new();
+                let mut best_err = f64::INFINITY;
+                let mut worse = 0usize;
+                for &p in &opts.degrees {
+                    let idx = hyperbolic_index_set(dims, p, q);
+                    if idx.len() > opts.max_basis_size {
+                        break;
+                    }
+                    let cell = shared_cell(&idx);
+                    let (basis, fit) = cell
+                        .get_or_init(|| fit_of(&idx))
+                        .as_ref()
+                        .map_err(|e| e.clone())?;
+                    let err = fit.loo_corrected;
+                    out.push(Pce {
+                        inputs: inputs.clone(),
+                        basis: basis.clone(),
+                        coefficients: fit.coefficients.clone(),
+                        degree: p,
+                        q_norm: q,
+                        loo_corrected: err,
+                        loo: fit.loo,
+                    });
+                    if err < best_err {
+                        best_err = err;
+                        worse = 0;
+                    } else {
+                        worse += 1;
+                        if worse >= opts.patience {
+                            break;
+                        }
+                    }
+                }
+                Ok(out)
             })
             .collect();
-        for &p in &opts.degrees {
-            // (search, index of its basis among the distinct ones of this round)
-            let mut members: Vec<(usize, usize)> = Vec::new();
-            let mut distinct: Vec<Vec<Vec<u32>>> = Vec::new();
-            for (si, srch) in searches.iter_mut().enumerate() {
-                if srch.done {
-                    continue;
-                }
-                let idx = hyperbolic_index_set(dims, p, srch.q);
-                if idx.len() > opts.max_basis_size {
-                    srch.done = true;
-                    continue;
-                }
-                let at = match distinct.iter().position(|d| *d == idx) {
-                    Some(k) => k,
-                    None => {
-                        distinct.push(idx);
-                        distinct.len() - 1
-                    }
-                };
-                members.push((si, at));
-            }
-            if members.is_empty() {
-                break;
-            }
-            let fits: Vec<Result<(Basis, LarsFit), String>> = distinct
-                .into_par_iter()
-                .map(|idx| {
-                    let full = Basis::new(spaces.clone(), idx);
-                    // the design buffer is reused by the thread (no page faults per candidate)
-                    let fit = DESIGN.with(|buf| {
-                        let psi = &mut buf.borrow_mut();
-                        full.design_columns_into(&u, psi);
-                        hybrid_lars_columns(psi, n, full.len(), y, opts.lars)
-                    })?;
-                    let indices = fit
-                        .support
-                        .iter()
-                        .map(|&j| full.indices[j].clone())
-                        .collect();
-                    Ok((Basis::new(spaces.clone(), indices), fit))
-                })
-                .collect();
-            for (si, at) in members {
-                let (basis, fit) = fits[at].as_ref().map_err(|e| e.clone())?;
-                let srch = &mut searches[si];
-                let err = fit.loo_corrected;
-                srch.out.push(Pce {
-                    inputs: inputs.clone(),
-                    basis: basis.clone(),
-                    coefficients: fit.coefficients.clone(),
-                    degree: p,
-                    q_norm: srch.q,
-                    loo_corrected: err,
-                    loo: fit.loo,
-                });
-                if err < srch.best {
-                    srch.best = err;
-                    srch.worse = 0;
-                } else {
-                    srch.worse += 1;
-                    if srch.worse >= opts.patience {
-                        srch.done = true;
-                    }
-                }
-            }
-        }
         // the q-norm search then stops, as a sequential one would, after `patience` q-norms in
         // a row worse than the best
-        let runs = searches.into_iter().map(|s| s.out);
         let mut best: Option<Pce> = None;
         let mut best_q_err = f64::INFINITY;
         let mut q_worse = 0usize;
         for run in runs {
+            let run = run?;
             let here = run
                 .iter()
                 .map(|p| p.loo_corrected)
