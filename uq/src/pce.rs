@@ -15,6 +15,36 @@ thread_local! {
     static DESIGN: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
+/// Early stop of a search: true once `patience` candidates in a row are not better than the
+/// best so far.
+struct EarlyStop {
+    best: f64,
+    worse: usize,
+    patience: usize,
+}
+
+impl EarlyStop {
+    fn new(patience: usize) -> Self {
+        EarlyStop {
+            best: f64::INFINITY,
+            worse: 0,
+            patience,
+        }
+    }
+
+    /// Records a candidate's error; true if the search should stop.
+    fn worse_again(&mut self, err: f64) -> bool {
+        if err < self.best {
+            self.best = err;
+            self.worse = 0;
+            false
+        } else {
+            self.worse += 1;
+            self.worse >= self.patience
+        }
+    }
+}
+
 /// Options of the adaptive sparse PCE.
 #[derive(Debug, Clone)]
 pub struct PceOptions {
@@ -144,8 +174,7 @@ impl Pce {
             .par_iter()
             .map(|&q| {
                 let mut out: Vec<Pce> = Vec::new();
-                let mut best_err = f64::INFINITY;
-                let mut worse = 0usize;
+                let mut stop = EarlyStop::new(opts.patience);
                 for &p in &opts.degrees {
                     let idx = hyperbolic_index_set(dims, p, q);
                     if idx.len() > opts.max_basis_size {
@@ -166,14 +195,8 @@ impl Pce {
                         loo_corrected: err,
                         loo: fit.loo,
                     });
-                    if err < best_err {
-                        best_err = err;
-                        worse = 0;
-                    } else {
-                        worse += 1;
-                        if worse >= opts.patience {
-                            break;
-                        }
+                    if stop.worse_again(err) {
+                        break;
                     }
                 }
                 Ok(out)
@@ -182,8 +205,7 @@ impl Pce {
         // the q-norm search then stops, as a sequential one would, after `patience` q-norms in
         // a row worse than the best
         let mut best: Option<Pce> = None;
-        let mut best_q_err = f64::INFINITY;
-        let mut q_worse = 0usize;
+        let mut q_stop = EarlyStop::new(opts.patience);
         for run in runs {
             let run = run?;
             let here = run
@@ -198,14 +220,8 @@ impl Pce {
                     best = Some(cand);
                 }
             }
-            if here < best_q_err {
-                best_q_err = here;
-                q_worse = 0;
-            } else {
-                q_worse += 1;
-                if q_worse >= opts.patience {
-                    break;
-                }
+            if q_stop.worse_again(here) {
+                break;
             }
         }
         best.ok_or_else(|| "pce: no candidate basis could be fitted".to_string())
