@@ -97,7 +97,8 @@ pub fn hyperbolic_index_set(dims: usize, degree: u32, q: f64) -> Vec<Vec<u32>> {
         cur[i] = 0;
     }
     rec(0, 0.0, budget, degree, q, &mut cur, &mut out);
-    out.sort_by(|a, b| {
+    // a total order on distinct multi-indices, so an unstable sort gives the same result
+    out.sort_unstable_by(|a, b| {
         let da: u32 = a.iter().sum();
         let db: u32 = b.iter().sum();
         da.cmp(&db).then_with(|| b.cmp(a))
