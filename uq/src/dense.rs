@@ -4,89 +4,86 @@
 //! rows, compiled for AVX2 / AVX-512 when the CPU has them (bit-identical results, see
 //! `fastmath`). Used by the Kriging likelihood, where n is a few hundred.
 
-use crate::fastmath::{dot_lanes, multiversion};
+use crate::fastmath::dot_lanes;
+use multiversion::multiversion;
 
-multiversion! {
-    /// Cholesky factor L (R = L L^T) of the n x n matrix `a` in place (lower triangle,
-    /// row-major). False if a pivot is not positive (the matrix is not numerically positive
-    /// definite); `a` is then partly overwritten.
-    pub fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
+/// Cholesky factor L (R = L L^T) of the n x n matrix `a` in place (lower triangle,
+/// row-major). False if a pivot is not positive (the matrix is not numerically positive
+/// definite); `a` is then partly overwritten.
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+pub fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
+    for i in 0..n {
+        let (done, rest) = a.split_at_mut(i * n);
+        let row = &mut rest[..n];
+        for j in 0..i {
+            let lj = &done[j * n..j * n + j + 1];
+            let s = row[j] - dot_lanes(&row[..j], &lj[..j]);
+            row[j] = s / lj[j];
+        }
+        let s = row[i] - dot_lanes(&row[..i], &row[..i]);
+        if s.is_nan() || s <= 0.0 {
+            return false;
+        }
+        row[i] = s.sqrt();
+    }
+    true
+}
+
+/// Solves L x = b in place for each of the `b.len() / n` right-hand sides stored one after
+/// the other (each contiguous, length n).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+pub fn forward_solve_many(l: &[f64], n: usize, b: &mut [f64]) -> () {
+    for x in b.chunks_exact_mut(n) {
         for i in 0..n {
-            let (done, rest) = a.split_at_mut(i * n);
-            let row = &mut rest[..n];
-            for j in 0..i {
-                let lj = &done[j * n..j * n + j + 1];
-                let s = row[j] - dot_lanes(&row[..j], &lj[..j]);
-                row[j] = s / lj[j];
-            }
-            let s = row[i] - dot_lanes(&row[..i], &row[..i]);
-            if s.is_nan() || s <= 0.0 {
-                return false;
-            }
-            row[i] = s.sqrt();
-        }
-        true
-    }
-}
-
-multiversion! {
-    /// Solves L x = b in place for each of the `b.len() / n` right-hand sides stored one after
-    /// the other (each contiguous, length n).
-    pub fn forward_solve_many(l: &[f64], n: usize, b: &mut [f64]) -> () {
-        for x in b.chunks_exact_mut(n) {
-            for i in 0..n {
-                let li = &l[i * n..i * n + i + 1];
-                x[i] = (x[i] - dot_lanes(&li[..i], &x[..i])) / li[i];
-            }
-        }
-    }
-}
-
-multiversion! {
-    /// Solves L^T x = b in place (b of length n).
-    pub fn back_solve(l: &[f64], n: usize, x: &mut [f64]) -> () {
-        for i in (0..n).rev() {
             let li = &l[i * n..i * n + i + 1];
-            let xi = x[i] / li[i];
-            x[i] = xi;
-            for (xk, &lk) in x[..i].iter_mut().zip(&li[..i]) {
-                *xk -= lk * xi;
-            }
+            x[i] = (x[i] - dot_lanes(&li[..i], &x[..i])) / li[i];
         }
     }
 }
 
-multiversion! {
-    /// Lower triangle of (L L^T)^-1 into `out` (n x n, row-major; upper part zeroed), with
-    /// `w` (n x n) as scratch for L^-1. About n^3 / 3 multiply-adds.
-    pub fn inverse_from_cholesky(l: &[f64], n: usize, w: &mut [f64], out: &mut [f64]) -> () {
-        // W = L^-1, row by row: W_i = -(sum_{k<i} L_ik W_k) / L_ii, W_ii = 1 / L_ii
-        w[..n * n].fill(0.0);
-        for i in 0..n {
-            let (done, rest) = w.split_at_mut(i * n);
-            let wi = &mut rest[..n];
-            let li = &l[i * n..i * n + i + 1];
-            for k in 0..i {
-                let c = li[k];
-                for (a, &b) in wi[..=k].iter_mut().zip(&done[k * n..k * n + k + 1]) {
-                    *a += c * b;
-                }
-            }
-            let inv = 1.0 / li[i];
-            for a in wi[..i].iter_mut() {
-                *a *= -inv;
-            }
-            wi[i] = inv;
+/// Solves L^T x = b in place (b of length n).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+pub fn back_solve(l: &[f64], n: usize, x: &mut [f64]) -> () {
+    for i in (0..n).rev() {
+        let li = &l[i * n..i * n + i + 1];
+        let xi = x[i] / li[i];
+        x[i] = xi;
+        for (xk, &lk) in x[..i].iter_mut().zip(&li[..i]) {
+            *xk -= lk * xi;
         }
-        // R^-1 = W^T W: (R^-1)_ab = sum_{i >= a} W_ia W_ib (a >= b)
-        out[..n * n].fill(0.0);
-        for i in 0..n {
-            let wi = &w[i * n..i * n + i + 1];
-            for a in 0..=i {
-                let c = wi[a];
-                for (o, &b) in out[a * n..a * n + a + 1].iter_mut().zip(&wi[..=a]) {
-                    *o += c * b;
-                }
+    }
+}
+
+/// Lower triangle of (L L^T)^-1 into `out` (n x n, row-major; upper part zeroed), with
+/// `w` (n x n) as scratch for L^-1. About n^3 / 3 multiply-adds.
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+pub fn inverse_from_cholesky(l: &[f64], n: usize, w: &mut [f64], out: &mut [f64]) -> () {
+    // W = L^-1, row by row: W_i = -(sum_{k<i} L_ik W_k) / L_ii, W_ii = 1 / L_ii
+    w[..n * n].fill(0.0);
+    for i in 0..n {
+        let (done, rest) = w.split_at_mut(i * n);
+        let wi = &mut rest[..n];
+        let li = &l[i * n..i * n + i + 1];
+        for k in 0..i {
+            let c = li[k];
+            for (a, &b) in wi[..=k].iter_mut().zip(&done[k * n..k * n + k + 1]) {
+                *a += c * b;
+            }
+        }
+        let inv = 1.0 / li[i];
+        for a in wi[..i].iter_mut() {
+            *a *= -inv;
+        }
+        wi[i] = inv;
+    }
+    // R^-1 = W^T W: (R^-1)_ab = sum_{i >= a} W_ia W_ib (a >= b)
+    out[..n * n].fill(0.0);
+    for i in 0..n {
+        let wi = &w[i * n..i * n + i + 1];
+        for a in 0..=i {
+            let c = wi[a];
+            for (o, &b) in out[a * n..a * n + a + 1].iter_mut().zip(&wi[..=a]) {
+                *o += c * b;
             }
         }
     }

@@ -1,45 +1,14 @@
 //! Vectorisable numerical kernels: an exponential written in plain arithmetic (so that loops
-//! calling it compile to SIMD code), a dot product with eight independent lanes, and
-//! `multiversion!`, which compiles a function a second time for AVX2 and picks that build at
-//! run time when the CPU has it.
+//! calling it compile to SIMD code) and dot products with independent lanes. The hot kernels
+//! here and in the Kriging and LARS modules are compiled for AVX-512 and AVX2 as well as for
+//! baseline x86-64 by the `multiversion` crate, which picks a build at run time.
 //!
-//! Rust never contracts a multiply and an add into an FMA on its own, and every kernel here
-//! fixes its summation order in the source (explicit lanes), so the AVX2 build performs the
-//! same IEEE operations in the same order as the portable one: the results are bit-identical
-//! on every x86-64 machine, with or without AVX2.
+//! Rust never contracts a multiply and an add into an FMA on its own (and the targets do not
+//! enable `fma`), and every kernel here fixes its summation order in the source (explicit
+//! lanes), so every build performs the same IEEE operations in the same order: the results are
+//! bit-identical on every x86-64 machine, whatever its vector extensions.
 
-/// Defines `fn name(args) -> ret { body }` twice, once portable and once compiled with AVX2
-/// enabled, and dispatches at run time (the CPU-feature test is a cached atomic load).
-macro_rules! multiversion {
-    ($(#[$m:meta])* $vis:vis fn $name:ident($($arg:ident : $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
-        $(#[$m])*
-        $vis fn $name($($arg: $ty),*) -> $ret {
-            #[inline(always)]
-            fn imp($($arg: $ty),*) -> $ret $body
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx512f")]
-                fn avx512($($arg: $ty),*) -> $ret {
-                    imp($($arg),*)
-                }
-                if std::arch::is_x86_feature_detected!("avx512f") {
-                    // SAFETY: the CPU supports AVX-512F (tested just above).
-                    return unsafe { avx512($($arg),*) };
-                }
-                #[target_feature(enable = "avx2")]
-                fn avx2($($arg: $ty),*) -> $ret {
-                    imp($($arg),*)
-                }
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the CPU supports AVX2 (tested just above).
-                    return unsafe { avx2($($arg),*) };
-                }
-            }
-            imp($($arg),*)
-        }
-    };
-}
-pub(crate) use multiversion;
+use multiversion::multiversion;
 
 /// e^x for x <= 0, to within a few units in the last place; 0 below -708 (where e^x is
 /// below 3.4e-308). Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2, degree-13 Taylor
@@ -127,20 +96,19 @@ fn reduce16(acc: &[f64; 16]) -> f64 {
     (v4[0] + v4[2]) + (v4[1] + v4[3])
 }
 
-multiversion! {
-    /// out[j] = x_{idx_j} . u for columns of x of length n (x_k at x[k * n..(k + 1) * n]);
-    /// idx = None means every column in order.
-    pub fn columns_dot(x: &[f64], n: usize, idx: Option<&[usize]>, u: &[f64], out: &mut [f64]) -> () {
-        match idx {
-            None => {
-                for (o, col) in out.iter_mut().zip(x.chunks_exact(n)) {
-                    *o = dot_lanes(col, u);
-                }
+/// out[j] = x_{idx_j} . u for columns of x of length n (x_k at x[k * n..(k + 1) * n]);
+/// idx = None means every column in order.
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+pub fn columns_dot(x: &[f64], n: usize, idx: Option<&[usize]>, u: &[f64], out: &mut [f64]) -> () {
+    match idx {
+        None => {
+            for (o, col) in out.iter_mut().zip(x.chunks_exact(n)) {
+                *o = dot_lanes(col, u);
             }
-            Some(ix) => {
-                for (o, &k) in out.iter_mut().zip(ix) {
-                    *o = dot_lanes(&x[k * n..(k + 1) * n], u);
-                }
+        }
+        Some(ix) => {
+            for (o, &k) in out.iter_mut().zip(ix) {
+                *o = dot_lanes(&x[k * n..(k + 1) * n], u);
             }
         }
     }
@@ -156,11 +124,10 @@ pub fn sum_lanes(acc: [f64; 8]) -> f64 {
     s
 }
 
-multiversion! {
-    /// Dot product (eight lanes, AVX2 when available).
-    pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-        dot_lanes(a, b)
-    }
+/// Dot product (eight lanes, AVX2 when available).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    dot_lanes(a, b)
 }
 
 #[cfg(test)]
@@ -265,33 +232,32 @@ impl Panels {
     }
 }
 
-multiversion! {
-    /// Dot products of panel columns with u: per column, four partial sums over i mod 4
-    /// combined as (s0 + s1) + (s2 + s3), the rows past the last multiple of four added to s0.
-    fn panel_dots(data: &[f64], n: usize, u: &[f64], out: &mut [f64]) -> () {
-        let u = &u[..n];
-        let full = n - n % 4;
-        for (panel, o) in data.chunks_exact(8 * n).zip(out.chunks_mut(8)) {
-            let (rows, _) = panel.as_chunks::<8>();
-            let mut acc = [[0.0f64; 8]; 4];
-            for (g, ug) in rows[..full].chunks_exact(4).zip(u[..full].chunks_exact(4)) {
-                for r in 0..4 {
-                    for l in 0..8 {
-                        acc[r][l] += ug[r] * g[r][l];
-                    }
-                }
-            }
-            for (row, &ui) in rows[full..].iter().zip(&u[full..]) {
+/// Dot products of panel columns with u: per column, four partial sums over i mod 4
+/// combined as (s0 + s1) + (s2 + s3), the rows past the last multiple of four added to s0.
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn panel_dots(data: &[f64], n: usize, u: &[f64], out: &mut [f64]) -> () {
+    let u = &u[..n];
+    let full = n - n % 4;
+    for (panel, o) in data.chunks_exact(8 * n).zip(out.chunks_mut(8)) {
+        let (rows, _) = panel.as_chunks::<8>();
+        let mut acc = [[0.0f64; 8]; 4];
+        for (g, ug) in rows[..full].chunks_exact(4).zip(u[..full].chunks_exact(4)) {
+            for r in 0..4 {
                 for l in 0..8 {
-                    acc[0][l] += ui * row[l];
+                    acc[r][l] += ug[r] * g[r][l];
                 }
             }
-            let mut s = [0.0f64; 8];
-            for l in 0..8 {
-                s[l] = (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]);
-            }
-            let k = o.len();
-            o.copy_from_slice(&s[..k]);
         }
+        for (row, &ui) in rows[full..].iter().zip(&u[full..]) {
+            for l in 0..8 {
+                acc[0][l] += ui * row[l];
+            }
+        }
+        let mut s = [0.0f64; 8];
+        for l in 0..8 {
+            s[l] = (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]);
+        }
+        let k = o.len();
+        o.copy_from_slice(&s[..k]);
     }
 }

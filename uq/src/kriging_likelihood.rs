@@ -6,8 +6,9 @@
 //! evaluation allocates nothing once the thread has done one.
 
 use crate::dense::{back_solve, cholesky_in_place, forward_solve_many, inverse_from_cholesky};
-use crate::fastmath::{dot, exp_neg, multiversion, sum_lanes};
+use crate::fastmath::{dot, exp_neg, sum_lanes};
 use crate::kriging::{Anisotropy, Kernel, KrigingData, MaternFamily};
+use multiversion::multiversion;
 use std::cell::RefCell;
 
 /// Buffers and results of the last evaluation on this thread.
@@ -48,61 +49,60 @@ fn kernel_constant(kernel: &Kernel) -> f64 {
     }
 }
 
-multiversion! {
-    /// Correlation of every pair and, for the ellipsoidal kernel, the factor
-    /// c^2 (1 + s) / 3 e^-s (5/2) or c^2 e^-s (3/2) of its derivative.
-    fn pair_correlations(
-        data: &KrigingData,
-        kernel: &Kernel,
-        theta: &[f64],
-        corr: &mut [f64],
-        aux: &mut [f64],
-    ) -> () {
-        let pairs = corr.len();
-        let c = kernel_constant(kernel);
-        let five = kernel.family == MaternFamily::Matern52;
-        corr.fill(0.0);
-        match kernel.anisotropy {
-            Anisotropy::Ellipsoidal => {
-                for (k, t) in theta.iter().enumerate() {
-                    let ik = c * c / (t * t);
-                    let col = &data.diff2_by_input[k * pairs..(k + 1) * pairs];
-                    for (a, &d2) in corr.iter_mut().zip(col) {
-                        *a += d2 * ik;
-                    }
-                }
-                let c2 = c * c;
-                for (r, x) in corr.iter_mut().zip(aux.iter_mut()) {
-                    let s = r.sqrt();
-                    let e = exp_neg(-s);
-                    if five {
-                        *r = (1.0 + s + s * s * (1.0 / 3.0)) * e;
-                        *x = c2 * (1.0 + s) * (1.0 / 3.0) * e;
-                    } else {
-                        *r = (1.0 + s) * e;
-                        *x = c2 * e;
-                    }
+/// Correlation of every pair and, for the ellipsoidal kernel, the factor
+/// c^2 (1 + s) / 3 e^-s (5/2) or c^2 e^-s (3/2) of its derivative.
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn pair_correlations(
+    data: &KrigingData,
+    kernel: &Kernel,
+    theta: &[f64],
+    corr: &mut [f64],
+    aux: &mut [f64],
+) -> () {
+    let pairs = corr.len();
+    let c = kernel_constant(kernel);
+    let five = kernel.family == MaternFamily::Matern52;
+    corr.fill(0.0);
+    match kernel.anisotropy {
+        Anisotropy::Ellipsoidal => {
+            for (k, t) in theta.iter().enumerate() {
+                let ik = c * c / (t * t);
+                let col = &data.diff2_by_input[k * pairs..(k + 1) * pairs];
+                for (a, &d2) in corr.iter_mut().zip(col) {
+                    *a += d2 * ik;
                 }
             }
-            Anisotropy::Separable => {
-                // aux holds the polynomial product, corr the sum of the scaled distances
-                aux.fill(1.0);
-                for (k, t) in theta.iter().enumerate() {
-                    let ck = c / t;
-                    let col = &data.diffs_by_input[k * pairs..(k + 1) * pairs];
-                    for ((a, p), &dk) in corr.iter_mut().zip(aux.iter_mut()).zip(col) {
-                        let s = dk.abs() * ck;
-                        *p *= if five {
-                            1.0 + s + s * s * (1.0 / 3.0)
-                        } else {
-                            1.0 + s
-                        };
-                        *a += s;
-                    }
+            let c2 = c * c;
+            for (r, x) in corr.iter_mut().zip(aux.iter_mut()) {
+                let s = r.sqrt();
+                let e = exp_neg(-s);
+                if five {
+                    *r = (1.0 + s + s * s * (1.0 / 3.0)) * e;
+                    *x = c2 * (1.0 + s) * (1.0 / 3.0) * e;
+                } else {
+                    *r = (1.0 + s) * e;
+                    *x = c2 * e;
                 }
-                for (r, p) in corr.iter_mut().zip(aux.iter()) {
-                    *r = p * exp_neg(-*r);
+            }
+        }
+        Anisotropy::Separable => {
+            // aux holds the polynomial product, corr the sum of the scaled distances
+            aux.fill(1.0);
+            for (k, t) in theta.iter().enumerate() {
+                let ck = c / t;
+                let col = &data.diffs_by_input[k * pairs..(k + 1) * pairs];
+                for ((a, p), &dk) in corr.iter_mut().zip(aux.iter_mut()).zip(col) {
+                    let s = dk.abs() * ck;
+                    *p *= if five {
+                        1.0 + s + s * s * (1.0 / 3.0)
+                    } else {
+                        1.0 + s
+                    };
+                    *a += s;
                 }
+            }
+            for (r, p) in corr.iter_mut().zip(aux.iter()) {
+                *r = p * exp_neg(-*r);
             }
         }
     }
@@ -242,29 +242,28 @@ pub(crate) fn gradient(
     }
 }
 
-multiversion! {
-    /// sum_q w_q f(s_q), s_q = ck |d_q|, f the relative derivative of the 1-D Matern factor
-    /// with respect to ln theta: s^2 (1 + s) / (3 + 3 s + s^2) (5/2) or s^2 / (1 + s) (3/2).
-    fn separable_term(w: &[f64], d: &[f64], ck: f64, five: bool) -> f64 {
-        let mut lanes = [0.0; 8];
-        let (wc, dc) = (w.chunks_exact(8), d.chunks_exact(8));
-        let mut tail = 0.0;
-        let f = |dq: f64| {
-            let s = dq.abs() * ck;
-            if five {
-                s * s * (1.0 + s) / (3.0 + 3.0 * s + s * s)
-            } else {
-                s * s / (1.0 + s)
-            }
-        };
-        for (&wq, &dq) in wc.remainder().iter().zip(dc.remainder()) {
-            tail += wq * f(dq);
+/// sum_q w_q f(s_q), s_q = ck |d_q|, f the relative derivative of the 1-D Matern factor
+/// with respect to ln theta: s^2 (1 + s) / (3 + 3 s + s^2) (5/2) or s^2 / (1 + s) (3/2).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn separable_term(w: &[f64], d: &[f64], ck: f64, five: bool) -> f64 {
+    let mut lanes = [0.0; 8];
+    let (wc, dc) = (w.chunks_exact(8), d.chunks_exact(8));
+    let mut tail = 0.0;
+    let f = |dq: f64| {
+        let s = dq.abs() * ck;
+        if five {
+            s * s * (1.0 + s) / (3.0 + 3.0 * s + s * s)
+        } else {
+            s * s / (1.0 + s)
         }
-        for (a, b) in wc.zip(dc) {
-            for l in 0..8 {
-                lanes[l] += a[l] * f(b[l]);
-            }
-        }
-        sum_lanes(lanes) + tail
+    };
+    for (&wq, &dq) in wc.remainder().iter().zip(dc.remainder()) {
+        tail += wq * f(dq);
     }
+    for (a, b) in wc.zip(dc) {
+        for l in 0..8 {
+            lanes[l] += a[l] * f(b[l]);
+        }
+    }
+    sum_lanes(lanes) + tail
 }

@@ -3,8 +3,9 @@
 //! (c = sqrt 5 or sqrt 3), so that a kernel value costs one square root (ellipsoidal) and one
 //! vectorised exponential per training point, without a division; no allocation per point.
 
-use crate::fastmath::{dot_lanes, exp_neg, multiversion};
+use crate::fastmath::{dot_lanes, exp_neg};
 use crate::kriging::{Anisotropy, Kernel, MaternFamily};
+use multiversion::multiversion;
 
 /// What the mean predictor needs from a fitted Kriging model.
 #[derive(Debug, Clone)]
@@ -75,14 +76,13 @@ impl MeanPredictor {
     }
 }
 
-multiversion! {
-    fn predict_block(m: &MeanPredictor, x: &[Vec<f64>], out: &mut [f64], scratch: &mut [f64]) -> () {
-        match (m.ellipsoidal, m.five) {
-            (true, true) => predict_points::<true, true>(m, x, out, scratch),
-            (true, false) => predict_points::<true, false>(m, x, out, scratch),
-            (false, true) => predict_points::<false, true>(m, x, out, scratch),
-            (false, false) => predict_points::<false, false>(m, x, out, scratch),
-        }
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn predict_block(m: &MeanPredictor, x: &[Vec<f64>], out: &mut [f64], scratch: &mut [f64]) -> () {
+    match (m.ellipsoidal, m.five) {
+        (true, true) => predict_points::<true, true>(m, x, out, scratch),
+        (true, false) => predict_points::<true, false>(m, x, out, scratch),
+        (false, true) => predict_points::<false, true>(m, x, out, scratch),
+        (false, false) => predict_points::<false, false>(m, x, out, scratch),
     }
 }
 

@@ -6,7 +6,8 @@
 //! The design matrix holds an orthonormal polynomial basis whose column 0 is the constant,
 //! which is always kept. LAR works on the other columns, centred and scaled to unit norm.
 
-use crate::fastmath::{Panels, columns_dot, dot, dot_lanes, multiversion, sum_lanes16};
+use crate::fastmath::{Panels, columns_dot, dot, dot_lanes, sum_lanes16};
+use multiversion::multiversion;
 
 /// Result of a hybrid LARS-OLS fit.
 #[derive(Debug, Clone)]
@@ -164,25 +165,23 @@ impl<'a> IncrementalOls<'a> {
     }
 }
 
-multiversion! {
-    /// v -= sum_k c_k q_k (columns of length n, one after the other).
-    fn subtract_columns(q: &[f64], n: usize, c: &[f64], v: &mut [f64]) -> () {
-        for (qk, &ck) in q.chunks_exact(n).zip(c) {
-            for (vi, &qi) in v.iter_mut().zip(qk) {
-                *vi -= ck * qi;
-            }
+/// v -= sum_k c_k q_k (columns of length n, one after the other).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn subtract_columns(q: &[f64], n: usize, c: &[f64], v: &mut [f64]) -> () {
+    for (qk, &ck) in q.chunks_exact(n).zip(c) {
+        for (vi, &qi) in v.iter_mut().zip(qk) {
+            *vi -= ck * qi;
         }
     }
 }
 
-multiversion! {
-    /// u = sum_k w_k x_{a_k} (columns of length n).
-    fn combine_columns(x: &[f64], n: usize, active: &[usize], w: &[f64], u: &mut [f64]) -> () {
-        u.fill(0.0);
-        for (&a, &wk) in active.iter().zip(w) {
-            for (ui, &xi) in u.iter_mut().zip(&x[a * n..(a + 1) * n]) {
-                *ui += wk * xi;
-            }
+/// u = sum_k w_k x_{a_k} (columns of length n).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn combine_columns(x: &[f64], n: usize, active: &[usize], w: &[f64], u: &mut [f64]) -> () {
+    u.fill(0.0);
+    for (&a, &wk) in active.iter().zip(w) {
+        for (ui, &xi) in u.iter_mut().zip(&x[a * n..(a + 1) * n]) {
+            *ui += wk * xi;
         }
     }
 }
@@ -405,19 +404,25 @@ pub fn hybrid_lars_columns(
     })
 }
 
-multiversion! {
-    /// LAR step length at which each candidate column's correlation reaches the active ones':
-    /// the smallest of (cmax - c_j) / (aa - a_j) and (cmax + c_j) / (aa + a_j) above 1e-14,
-    /// infinity for excluded columns (branch-free, vectorised).
-    fn step_lengths(c: &[f64], a: &[f64], excluded: &[bool], cmax: f64, aa: f64, out: &mut [f64]) -> () {
-        for (((o, &cj), &aj), &ex) in out.iter_mut().zip(c).zip(a).zip(excluded) {
-            let g1 = (cmax - cj) / (aa - aj);
-            let g2 = (cmax + cj) / (aa + aj);
-            let g1 = if g1 > 1e-14 { g1 } else { f64::INFINITY };
-            let g2 = if g2 > 1e-14 { g2 } else { f64::INFINITY };
-            let g = if g2 < g1 { g2 } else { g1 };
-            *o = if ex { f64::INFINITY } else { g };
-        }
+/// LAR step length at which each candidate column's correlation reaches the active ones':
+/// the smallest of (cmax - c_j) / (aa - a_j) and (cmax + c_j) / (aa + a_j) above 1e-14,
+/// infinity for excluded columns (branch-free, vectorised).
+#[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
+fn step_lengths(
+    c: &[f64],
+    a: &[f64],
+    excluded: &[bool],
+    cmax: f64,
+    aa: f64,
+    out: &mut [f64],
+) -> () {
+    for (((o, &cj), &aj), &ex) in out.iter_mut().zip(c).zip(a).zip(excluded) {
+        let g1 = (cmax - cj) / (aa - aj);
+        let g2 = (cmax + cj) / (aa + aj);
+        let g1 = if g1 > 1e-14 { g1 } else { f64::INFINITY };
+        let g2 = if g2 > 1e-14 { g2 } else { f64::INFINITY };
+        let g = if g2 < g1 { g2 } else { g1 };
+        *o = if ex { f64::INFINITY } else { g };
     }
 }
 
