@@ -99,7 +99,7 @@ fn reduce16(acc: &[f64; 16]) -> f64 {
 /// out[j] = x_{idx_j} . u for columns of x of length n (x_k at x[k * n..(k + 1) * n]);
 /// idx = None means every column in order.
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-pub fn columns_dot(x: &[f64], n: usize, idx: Option<&[usize]>, u: &[f64], out: &mut [f64]) -> () {
+pub fn columns_dot(x: &[f64], n: usize, idx: Option<&[usize]>, u: &[f64], out: &mut [f64]) {
     match idx {
         None => {
             for (o, col) in out.iter_mut().zip(x.chunks_exact(n)) {
@@ -235,7 +235,7 @@ impl Panels {
 /// Dot products of panel columns with u: per column, four partial sums over i mod 4
 /// combined as (s0 + s1) + (s2 + s3), the rows past the last multiple of four added to s0.
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-fn panel_dots(data: &[f64], n: usize, u: &[f64], out: &mut [f64]) -> () {
+fn panel_dots(data: &[f64], n: usize, u: &[f64], out: &mut [f64]) {
     let u = &u[..n];
     let full = n - n % 4;
     for (panel, o) in data.chunks_exact(8 * n).zip(out.chunks_mut(8)) {

@@ -58,7 +58,7 @@ fn pair_correlations(
     theta: &[f64],
     corr: &mut [f64],
     aux: &mut [f64],
-) -> () {
+) {
     let pairs = corr.len();
     let c = kernel_constant(kernel);
     let five = kernel.family == MaternFamily::Matern52;

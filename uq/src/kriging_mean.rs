@@ -77,7 +77,7 @@ impl MeanPredictor {
 }
 
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-fn predict_block(m: &MeanPredictor, x: &[Vec<f64>], out: &mut [f64], scratch: &mut [f64]) -> () {
+fn predict_block(m: &MeanPredictor, x: &[Vec<f64>], out: &mut [f64], scratch: &mut [f64]) {
     match (m.ellipsoidal, m.five) {
         (true, true) => predict_points::<true, true>(m, x, out, scratch),
         (true, false) => predict_points::<true, false>(m, x, out, scratch),

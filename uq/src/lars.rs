@@ -167,7 +167,7 @@ impl<'a> IncrementalOls<'a> {
 
 /// v -= sum_k c_k q_k (columns of length n, one after the other).
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-fn subtract_columns(q: &[f64], n: usize, c: &[f64], v: &mut [f64]) -> () {
+fn subtract_columns(q: &[f64], n: usize, c: &[f64], v: &mut [f64]) {
     for (qk, &ck) in q.chunks_exact(n).zip(c) {
         for (vi, &qi) in v.iter_mut().zip(qk) {
             *vi -= ck * qi;
@@ -177,7 +177,7 @@ fn subtract_columns(q: &[f64], n: usize, c: &[f64], v: &mut [f64]) -> () {
 
 /// u = sum_k w_k x_{a_k} (columns of length n).
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-fn combine_columns(x: &[f64], n: usize, active: &[usize], w: &[f64], u: &mut [f64]) -> () {
+fn combine_columns(x: &[f64], n: usize, active: &[usize], w: &[f64], u: &mut [f64]) {
     u.fill(0.0);
     for (&a, &wk) in active.iter().zip(w) {
         for (ui, &xi) in u.iter_mut().zip(&x[a * n..(a + 1) * n]) {
@@ -408,14 +408,7 @@ pub fn hybrid_lars_columns(
 /// the smallest of (cmax - c_j) / (aa - a_j) and (cmax + c_j) / (aa + a_j) above 1e-14,
 /// infinity for excluded columns (branch-free, vectorised).
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-fn step_lengths(
-    c: &[f64],
-    a: &[f64],
-    excluded: &[bool],
-    cmax: f64,
-    aa: f64,
-    out: &mut [f64],
-) -> () {
+fn step_lengths(c: &[f64], a: &[f64], excluded: &[bool], cmax: f64, aa: f64, out: &mut [f64]) {
     for (((o, &cj), &aj), &ex) in out.iter_mut().zip(c).zip(a).zip(excluded) {
         let g1 = (cmax - cj) / (aa - aj);
         let g2 = (cmax + cj) / (aa + aj);
