@@ -74,24 +74,20 @@ pub enum Range {
 }
 
 impl Range {
-    /// Checks a value against the range; the error names the violated bound.
+    /// Checks a value against the range (inside [`Range::interval`]); the error names the
+    /// violated bound.
     #[inline]
     pub fn check(&self, x: f64) -> Result<(), String> {
-        let inside = match *self {
-            Range::Any => x.is_finite(),
-            Range::Positive => x.is_finite() && x > 0.0,
-            Range::NonNegative => x.is_finite() && x >= 0.0,
-            Range::Between(lo, hi) => x.is_finite() && (lo..=hi).contains(&x),
-        };
-        if inside {
+        let (lo, hi) = self.interval();
+        if lo <= x && x <= hi {
             Ok(())
         } else {
             Err(self.violation(x))
         }
     }
 
-    /// The closed interval [lo, hi] of accepted values: `lo <= x && x <= hi` holds exactly when
-    /// [`Range::check`] accepts `x` (NaN and the infinities fall outside every interval).
+    /// The closed interval [lo, hi] of accepted values, all finite: NaN and the infinities fall
+    /// outside every range.
     pub fn interval(&self) -> (f64, f64) {
         match *self {
             Range::Any => (f64::MIN, f64::MAX),
@@ -393,7 +389,7 @@ fn structured_name_ok(name: &str) -> bool {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn range_interval_accepts_exactly_what_check_accepts() {
+    fn ranges_accept_exactly_their_definitions() {
         let tiny = f64::from_bits(1);
         let xs = [
             f64::NAN,
@@ -421,9 +417,15 @@ mod tests {
             Range::Between(f64::NEG_INFINITY, f64::INFINITY),
         ];
         for r in ranges {
-            let (lo, hi) = r.interval();
             for x in xs {
-                assert_eq!(lo <= x && x <= hi, r.check(x).is_ok(), "{r:?} at {x}");
+                let defined = x.is_finite()
+                    && match r {
+                        Range::Any => true,
+                        Range::Positive => x > 0.0,
+                        Range::NonNegative => x >= 0.0,
+                        Range::Between(lo, hi) => lo <= x && x <= hi,
+                    };
+                assert_eq!(r.check(x).is_ok(), defined, "{r:?} at {x}");
             }
         }
     }

@@ -13,15 +13,9 @@ use fmu_controller::{Controller, ControllerParams, TrackingMetrics};
 use fmu_damper::actuator::{Actuator, ActuatorModel};
 use std::time::Instant;
 
-/// Thread CPU time (s).
+/// CPU time consumed by the calling thread (s).
 fn thread_cpu_time() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes into the timespec we own.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    cpu_time::ThreadTime::now().as_duration().as_secs_f64()
 }
 
 /// Per-interval controller work (us), wall clock and thread CPU time, and the run's metrics.

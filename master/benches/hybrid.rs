@@ -23,27 +23,26 @@ use std::time::Instant;
 
 const REPEATS: usize = 3;
 
-/// CPU time (s) of the calling thread, or of the whole process: on a shared machine the wall
-/// time includes waiting for the cores, the CPU time does not.
-fn cpu_time(clock: libc::clockid_t) -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: ts is a valid timespec for clock_gettime to fill.
-    unsafe { libc::clock_gettime(clock, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+/// CPU time (s) of the calling thread: on a shared machine the wall time includes waiting for
+/// the cores, the CPU time does not.
+fn thread_cpu() -> f64 {
+    cpu_time::ThreadTime::now().as_duration().as_secs_f64()
+}
+
+/// CPU time (s) of the whole process, all threads.
+fn process_cpu() -> f64 {
+    cpu_time::ProcessTime::now().as_duration().as_secs_f64()
 }
 
 /// Best (wall, thread CPU) time of a nominal run.
 fn best_run(backend: &dyn Backend, e: &Excitation) -> (f64, f64) {
     (0..REPEATS)
         .map(|_| {
-            let c0 = cpu_time(libc::CLOCK_THREAD_CPUTIME_ID);
+            let c0 = thread_cpu();
             let wall = nominal_run(backend, e, CAMPAIGN_PROBES)
                 .expect("nominal run")
                 .wall_time_s;
-            (wall, cpu_time(libc::CLOCK_THREAD_CPUTIME_ID) - c0)
+            (wall, thread_cpu() - c0)
         })
         .fold((f64::INFINITY, f64::INFINITY), |a, b| {
             (a.0.min(b.0), a.1.min(b.1))
@@ -100,13 +99,10 @@ fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: us
                 progress: false,
             };
             let start = Instant::now();
-            let c0 = cpu_time(libc::CLOCK_PROCESS_CPUTIME_ID);
+            let c0 = process_cpu();
             let s = run_campaign(backend, &spec, dir.path()).expect("campaign");
             assert_eq!(s.n_failed, 0);
-            (
-                start.elapsed().as_secs_f64(),
-                cpu_time(libc::CLOCK_PROCESS_CPUTIME_ID) - c0,
-            )
+            (start.elapsed().as_secs_f64(), process_cpu() - c0)
         })
         .fold((f64::INFINITY, f64::INFINITY), |a, b| {
             (a.0.min(b.0), a.1.min(b.1))

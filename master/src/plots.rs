@@ -6,37 +6,6 @@ use anyhow::{Context, Result, anyhow, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
-
-/// Font files tried in turn (after `$SRTHS_FONT`): text needs one TrueType font.
-const FONT_CANDIDATES: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/Library/Fonts/Arial.ttf",
-];
-
-fn register_font() -> Result<()> {
-    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
-    DONE.get_or_init(|| {
-        let mut tried: Vec<PathBuf> = std::env::var_os("SRTHS_FONT").map(PathBuf::from).into_iter().collect();
-        tried.extend(FONT_CANDIDATES.iter().map(PathBuf::from));
-        for p in &tried {
-            if let Ok(bytes) = std::fs::read(p) {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
-                    return Ok(());
-                }
-            }
-        }
-        Err(format!(
-            "no usable TrueType font for the figures (tried {tried:?}); set SRTHS_FONT to a .ttf file"
-        ))
-    })
-    .clone()
-    .map_err(|e| anyhow!(e))
-}
 
 /// One curve of a figure.
 struct Curve<'a> {
@@ -163,7 +132,7 @@ fn write_both(dir: &Path, t: &[f64], f: &Figure) -> Result<Vec<PathBuf>> {
 /// Draws Figures 4, 5 and 7 of the paper into `dir`; returns the files written. Figure 7 shows
 /// the whole run and a zoom on the 2 s around the peak of x1.
 pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
-    register_font()?;
+    srths_uq::plots::ensure_font().map_err(|e| anyhow!(e))?;
     let t = &series.time;
     let end = *t.last().context("empty series")?;
     let x1 = series.column(crate::wiring::TARGET)?;

@@ -74,5 +74,5 @@ def fmu_path(name: str) -> Path:
     """The packaged FMU `name`; fails the test (never skips) when it has not been built."""
     path = FMU_DIR / f"{name}.fmu"
     if not path.is_file():
-        pytest.fail(f"{path} is missing: run scripts/build-fmus first (tests/interop/run.sh does)")
+        pytest.fail(f"{path} is missing: run scripts/build-fmus first (scripts/test does)")
     return path

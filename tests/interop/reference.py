@@ -1,7 +1,7 @@
 """Runs the in-process Rust reference of an FMU (`<crate>/examples/reference.rs`, the master
 loop of reference_runner.rs) on the inputs of a case.
 
-The example binaries are the ones tests/interop/run.sh builds next to the FMUs (release, in
+The example binaries are the ones scripts/test builds next to the FMUs (release, in
 $CARGO_TARGET_DIR or target/), run directly: a `cargo run` here could rebuild them from sources
 edited after the FMUs were packaged.
 """
@@ -32,7 +32,7 @@ def run_reference(fmu: str, workdir: Path, times: np.ndarray, inputs: dict[str, 
     write_reference_input(source, times, inputs)
     binary = EXAMPLES / reference.example
     assert binary.is_file(), (f"{binary} is missing: build it with `cargo build --release -p {reference.crate} "
-                              f"--example {reference.example}` (tests/interop/run.sh does)")
+                              f"--example {reference.example}` (scripts/test does)")
     run = subprocess.run([binary, source, target], capture_output=True, text=True)
     assert run.returncode == 0, f"the Rust reference of {fmu} failed ({run.returncode}):\n{run.stderr}"
     data = np.genfromtxt(target, delimiter=",", names=True, deletechars="", dtype=np.float64)

@@ -33,18 +33,10 @@ fn python(root: &std::path::Path) -> Result<String, String> {
     Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
-/// CPU seconds of this process (user + system, all threads), from the process CPU-time clock
-/// (nanosecond resolution, the clock behind Python's `time.process_time` on the OpenTURNS side).
+/// CPU seconds of this process (user + system, all threads), the clock Python's
+/// `time.process_time` reads on the OpenTURNS side.
 fn cpu_seconds() -> f64 {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `t` is a valid timespec for the call to write into.
-    if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } != 0 {
-        return f64::NAN;
-    }
-    t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+    cpu_time::ProcessTime::now().as_duration().as_secs_f64()
 }
 
 /// Wall and CPU seconds of `f`.

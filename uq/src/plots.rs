@@ -43,8 +43,9 @@ const FONT_CANDIDATES: [&str; 8] = [
     "C:\\Windows\\Fonts\\arial.ttf",
 ];
 
-/// Registers a font as "sans-serif" once per process.
-fn ensure_font() -> Result<(), String> {
+/// Registers a TrueType font as plotters' "sans-serif" once per process: `$SRTHS_FONT`, else
+/// the first of the usual system locations that loads. Every srths figure needs it for text.
+pub fn ensure_font() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
         let mut tried: Vec<PathBuf> = Vec::new();
