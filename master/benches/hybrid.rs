@@ -12,14 +12,20 @@ use srths::backend::Backend;
 use srths::campaign::{CampaignSpec, design::lhs_design, run_campaign};
 use srths::excitation::{Excitation, ExcitationSettings};
 use srths::fmu_backend::{FmuBackend, default_fmu_dir};
+use srths::hybrid::run_hybrid;
+use srths::importer::Fmu;
 use srths::record::Record;
 use srths::run::{nominal_run, write_series_csv};
 use srths::rust_backend::RustBackend;
-use srths::wiring::{CAMPAIGN_PROBES, RUN_PROBES};
+use srths::wiring::{CAMPAIGN_PROBES, NOMINAL_INPUTS, RUN_PROBES, parameter_values};
+use std::ffi::{c_int, c_void};
+use std::hint::black_box;
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::Arc;
 use std::time::Instant;
+
+mod common;
 
 const REPEATS: usize = 3;
 
@@ -34,19 +40,81 @@ fn process_cpu() -> f64 {
     cpu_time::ProcessTime::now().as_duration().as_secs_f64()
 }
 
-/// Best (wall, thread CPU) time of a nominal run.
+/// Best (wall, thread CPU) time of a nominal run: unit instantiation and the coupled loop, as
+/// `srths run` reports it (opening the FMU files, once per worker, is outside).
 fn best_run(backend: &dyn Backend, e: &Excitation) -> (f64, f64) {
+    let accel = Arc::new(e.accel.clone());
+    let params = parameter_values(&NOMINAL_INPUTS);
     (0..REPEATS)
         .map(|_| {
+            let mut factory = backend.factory().expect("unit factory");
             let c0 = thread_cpu();
-            let wall = nominal_run(backend, e, CAMPAIGN_PROBES)
-                .expect("nominal run")
-                .wall_time_s;
-            (wall, thread_cpu() - c0)
+            let start = Instant::now();
+            run_hybrid(factory.as_mut(), &params, &accel, e.step, CAMPAIGN_PROBES)
+                .expect("nominal run");
+            (start.elapsed().as_secs_f64(), thread_cpu() - c0)
         })
         .fold((f64::INFINITY, f64::INFINITY), |a, b| {
             (a.0.min(b.0), a.1.min(b.1))
         })
+}
+
+/// An empty function with the C signature of fmi2SetReal and fmi2GetReal.
+extern "C" fn empty_transfer(_: *mut c_void, _: *const u32, _: usize, _: *mut f64) -> c_int {
+    0
+}
+
+/// An empty function with the C signature of fmi2DoStep.
+extern "C" fn empty_step(_: *mut c_void, _: f64, _: f64, _: c_int) -> c_int {
+    0
+}
+
+/// Thread CPU time (s) per step of the nine FMI calls a Jacobi step of three FMUs needs (per
+/// unit set, step, get, one value each), best of three passes of `FLOOR_STEPS` steps:
+/// (through the importer on three instances of the C test FMU, whose functions check nothing;
+/// as bare indirect calls of empty C functions, no importer, no FMU).
+fn call_floor() -> (f64, f64) {
+    const FLOOR_STEPS: usize = 2_000_000;
+    let best = |step: &mut dyn FnMut(usize)| {
+        (0..3)
+            .map(|_| {
+                let c0 = thread_cpu();
+                for k in 0..FLOOR_STEPS {
+                    step(k);
+                }
+                (thread_cpu() - c0) / FLOOR_STEPS as f64
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let folder = tempfile::tempdir().unwrap();
+    let fmu = Fmu::open(&common::integrator_fmu(folder.path())).unwrap();
+    let (u, x) = (fmu.real_ref("u").unwrap(), fmu.real_ref("x").unwrap());
+    let mut units: Vec<_> = (0..3)
+        .map(|i| fmu.instantiate(&format!("floor{i}"), false).unwrap())
+        .collect();
+    let h = 1.0 / 4096.0;
+    let mut out = [0.0];
+    let importer = best(&mut |k| {
+        for unit in &mut units {
+            unit.set_real(&[u], &[black_box(1e-3)]).unwrap();
+            unit.do_step(k as f64 * h, h).unwrap();
+            unit.get_real(&[x], &mut out).unwrap();
+            black_box(&out);
+        }
+    });
+    type Transfer = extern "C" fn(*mut c_void, *const u32, usize, *mut f64) -> c_int;
+    type Step = extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
+    let transfer = black_box(empty_transfer as Transfer);
+    let step = black_box(empty_step as Step);
+    let (component, vr, mut value) = (std::ptr::null_mut(), [u], [1e-3]);
+    let bare = best(&mut |k| {
+        for _ in 0..3 {
+            black_box(transfer(component, vr.as_ptr(), 1, value.as_mut_ptr()));
+            black_box(step(component, k as f64 * h, h, 0));
+            black_box(transfer(component, vr.as_ptr(), 1, value.as_mut_ptr()));
+        }
+    });
+    (importer, bare)
 }
 
 /// Best (wall, CPU) seconds per step of the fmpy-driven loop.
@@ -140,6 +208,23 @@ fn main() {
         "  FMI overhead (FMU / in-process): {:.3} wall, {:.3} CPU (target <= 1.1)",
         t_fmu / t_rust,
         cpu_fmu / cpu_rust
+    );
+
+    let (floor_importer, floor_bare) = call_floor();
+    let (step_fmu, step_rust) = (cpu_fmu / steps, cpu_rust / steps);
+    println!(
+        "  FMI boundary per coupled step (CPU): ours {:.0} ns = FMU {:.0} - in-process {:.0}; the 10 % budget is {:.0} ns",
+        (step_fmu - step_rust) * 1e9,
+        step_fmu * 1e9,
+        step_rust * 1e9,
+        0.1 * step_rust * 1e9
+    );
+    println!(
+        "    floor, nine calls per step: {:.1} ns through the importer to a C FMU that checks nothing (overhead {:.2}), {:.1} ns as bare empty C calls (overhead {:.2})",
+        floor_importer * 1e9,
+        1.0 + floor_importer / step_rust,
+        floor_bare * 1e9,
+        1.0 + floor_bare / step_rust
     );
 
     let short = Excitation::new(

@@ -9,6 +9,8 @@ use std::hint::black_box;
 use fmu_structure::{Structure, StructureParams};
 use srths::importer::Fmu;
 
+mod common;
+
 const H: f64 = 1.0 / 4096.0;
 const STEPS: usize = 1_000_000;
 
@@ -40,28 +42,8 @@ fn input(n: usize) -> f64 {
 /// set 2 / step / get 3 through the importer on the hand-written C test FMU
 /// (csrc/test_fmu/integrator.c, whose functions do almost nothing): the importer's own floor.
 fn importer_floor() -> f64 {
-    use std::io::Write;
     let folder = tempfile::tempdir().unwrap();
-    let path = folder.path().join("integrator.fmu");
-    let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
-    let options = zip::write::SimpleFileOptions::default();
-    zip.start_file("modelDescription.xml", options).unwrap();
-    zip.write_all(
-        br#"<fmiModelDescription fmiVersion="2.0" modelName="integrator" guid="{8c4e810f-3df3-4a00-8276-176fa3c9f000}">
-  <CoSimulation modelIdentifier="integrator"/>
-  <ModelVariables>
-    <ScalarVariable name="k" valueReference="10" causality="parameter" variability="tunable"><Real start="1"/></ScalarVariable>
-    <ScalarVariable name="u" valueReference="20" causality="input"><Real start="0"/></ScalarVariable>
-    <ScalarVariable name="x" valueReference="30" causality="output"><Real/></ScalarVariable>
-  </ModelVariables>
-</fmiModelDescription>"#,
-    )
-    .unwrap();
-    let binary = std::path::Path::new(env!("SRTHS_IMPORTER_TEST_BINARIES")).join("integrator.so");
-    zip.start_file("binaries/linux64/integrator.so", options)
-        .unwrap();
-    zip.write_all(&std::fs::read(binary).unwrap()).unwrap();
-    zip.finish().unwrap();
+    let path = common::integrator_fmu(folder.path());
     let fmu = Fmu::open(&path).unwrap();
     let refs = ["k", "u", "x"].map(|name| fmu.real_ref(name).unwrap());
     let mut instance = fmu.instantiate("floor", false).unwrap();
