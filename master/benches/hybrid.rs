@@ -87,7 +87,7 @@ fn call_floor() -> (f64, f64) {
             .fold(f64::INFINITY, f64::min)
     };
     let folder = tempfile::tempdir().unwrap();
-    let fmu = Fmu::open(&common::integrator_fmu(folder.path())).unwrap();
+    let fmu = Fmu::open(common::integrator_fmu(folder.path())).unwrap();
     let (u, x) = (fmu.real_ref("u").unwrap(), fmu.real_ref("x").unwrap());
     let mut units: Vec<_> = (0..3)
         .map(|i| fmu.instantiate(&format!("floor{i}"), false).unwrap())
