@@ -85,6 +85,22 @@ fn main() {
         black_box(&values);
     });
 
+    let x1 = [outputs[0]];
+    let mut one = [0.0];
+    let get_one = best_of_three(|_| {
+        instance.get_real(&x1, &mut one).unwrap();
+        black_box(&one);
+    });
+    let f_ref = [inputs[1]];
+    let set_one = best_of_three(|n| {
+        instance.set_real(&f_ref, &[input(n)]).unwrap();
+    });
+    println!(
+        "per call on the structure FMU: fmi2GetReal of 1 (no recalculation) {:.1} ns, fmi2SetReal of 1 {:.1} ns",
+        get_one * 1e9,
+        set_one * 1e9
+    );
+
     let mut plain = Structure::new(&StructureParams::NOMINAL).unwrap();
     let direct = best_of_three(|n| {
         let a_g = input(n);

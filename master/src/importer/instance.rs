@@ -328,6 +328,7 @@ impl Instance {
     }
 
     /// fmi2SetReal; values in the variables' units. Does not allocate on success.
+    #[inline]
     pub fn set_real(
         &mut self,
         references: &[ValueReference],
@@ -338,6 +339,7 @@ impl Instance {
     }
 
     /// fmi2GetReal into `values`. Does not allocate on success.
+    #[inline]
     pub fn get_real(
         &mut self,
         references: &[ValueReference],
@@ -470,12 +472,14 @@ impl Instance {
 
     /// fmi2DoStep from `t` over `h` (s), with noSetFMUStatePriorToCurrentPoint = true (the master
     /// never rolls back behind the current time). Does not allocate on success.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ImportError> {
         self.do_step_with_rollback(t, h, false)
     }
 
     /// fmi2DoStep; `may_roll_back` = true tells the FMU the master may later restore a state
     /// saved before `t` (noSetFMUStatePriorToCurrentPoint = false).
+    #[inline]
     pub fn do_step_with_rollback(
         &mut self,
         t: f64,
