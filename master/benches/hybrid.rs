@@ -152,9 +152,28 @@ fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<(f64, f64), String> {
     Ok(best)
 }
 
-/// Best (wall, process CPU) time of a campaign.
-fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: usize) -> (f64, f64) {
-    (0..REPEATS.min(2))
+/// CPU time (s, all CPUs) the hypervisor gave to other guests so far: the `steal` column of
+/// /proc/stat (0 where it is not reported).
+fn host_steal() -> f64 {
+    let stat = std::fs::read_to_string("/proc/stat").unwrap_or_default();
+    let ticks: f64 = stat
+        .lines()
+        .find(|l| l.starts_with("cpu "))
+        .and_then(|l| l.split_whitespace().nth(8))
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(0.0);
+    // SAFETY: sysconf only reads a configuration value.
+    ticks / unsafe { libc::sysconf(libc::_SC_CLK_TCK) } as f64
+}
+
+/// A campaign's (wall, process CPU, host steal during it) seconds, of the fastest of three.
+fn campaign_seconds(
+    backend: &dyn Backend,
+    e: &Excitation,
+    n: usize,
+    workers: usize,
+) -> (f64, f64, f64) {
+    (0..REPEATS)
         .map(|_| {
             let dir = tempfile::tempdir().unwrap();
             let design = lhs_design(n, 1).unwrap();
@@ -167,13 +186,17 @@ fn campaign_seconds(backend: &dyn Backend, e: &Excitation, n: usize, workers: us
                 progress: false,
             };
             let start = Instant::now();
-            let c0 = process_cpu();
+            let (c0, s0) = (process_cpu(), host_steal());
             let s = run_campaign(backend, &spec, dir.path()).expect("campaign");
             assert_eq!(s.n_failed, 0);
-            (start.elapsed().as_secs_f64(), process_cpu() - c0)
+            (
+                start.elapsed().as_secs_f64(),
+                process_cpu() - c0,
+                host_steal() - s0,
+            )
         })
-        .fold((f64::INFINITY, f64::INFINITY), |a, b| {
-            (a.0.min(b.0), a.1.min(b.1))
+        .fold((f64::INFINITY, 0.0, 0.0), |best, run| {
+            if run.0 < best.0 { run } else { best }
         })
 }
 
@@ -254,24 +277,25 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(8);
-    let (c1, cpu1) = campaign_seconds(&fmus, &full, n, 1);
-    let (c2, cpu2) = campaign_seconds(&fmus, &full, n, 2);
+    let (c1, cpu1, steal1) = campaign_seconds(&fmus, &full, n, 1);
+    let (c2, cpu2, steal2) = campaign_seconds(&fmus, &full, n, 2);
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
     println!(
-        "  campaign, {n} full runs, 1 worker : {c1:8.3} s wall, {:.3} runs/s; CPU {cpu1:.2} s",
+        "  campaign, {n} full runs, 1 worker : {c1:8.3} s wall, {:.3} runs/s; CPU {cpu1:.2} s; host steal {steal1:.2} s",
         n as f64 / c1
     );
     println!(
-        "  campaign, {n} full runs, 2 workers: {c2:8.3} s wall, {:.3} runs/s; CPU {cpu2:.2} s; speed-up {:.2}x (target >= 1.8x), parallel efficiency {:.0} % ({cores} cores visible)",
+        "  campaign, {n} full runs, 2 workers: {c2:8.3} s wall, {:.3} runs/s; CPU {cpu2:.2} s; host steal {steal2:.2} s; speed-up {:.2}x (target >= 1.8x), parallel efficiency {:.0} % ({cores} cores visible)",
         n as f64 / c2,
         c1 / c2,
         50.0 * c1 / c2
     );
     println!(
-        "    (CPU per run: {:.3} s on 1 worker, {:.3} s on 2: the work does not grow with the workers; the wall-time speed-up needs 2 idle cores)",
+        "    (CPU per run: {:.3} s on 1 worker, {:.3} s on 2: the work does not grow with the workers; the wall-time speed-up needs 2 idle cores. The 2 workers kept {:.0} % of the CPU time the host left them busy: 2 x {c2:.3} s minus {steal2:.2} s of steal)",
         cpu1 / n as f64,
-        cpu2 / n as f64
+        cpu2 / n as f64,
+        100.0 * cpu2 / (2.0 * c2 - steal2)
     );
 }
