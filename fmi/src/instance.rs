@@ -708,16 +708,14 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
         check_phase(self.s.phase, STEP_COMPLETE, "fmi2DoStep")?;
         let time = self.s.time;
-        let arguments_ok = h.is_finite()
-            && h > 0.0
-            && t.is_finite()
-            && (t - time).abs() <= 1e-9 * time.abs().max(1.0)
-            && self
-                .s
-                .stop_time
-                .is_none_or(|stop| t + h <= stop + 1e-9 * stop.abs().max(1.0));
-        if !arguments_ok {
-            return Err(self.step_argument_error(t, h));
+        let step_ok = h.is_finite() && h > 0.0;
+        let start_ok = t.is_finite() && (t - time).abs() <= 1e-9 * time.abs().max(1.0);
+        let stop_ok = self
+            .s
+            .stop_time
+            .is_none_or(|stop| t + h <= stop + 1e-9 * stop.abs().max(1.0));
+        if !(step_ok && start_ok && stop_ok) {
+            return Err(self.step_argument_error(t, h, step_ok, start_ok));
         }
         let model = self
             .s
@@ -741,15 +739,16 @@ impl<M: Model> Instance<M> {
         FmiError::error(format!("fmi2DoStep at t = {t} s: {reason}"))
     }
 
-    /// Why fmi2DoStep refuses (t, h).
+    /// Why fmi2DoStep refuses (t, h), given which of the checks of [`Self::do_step`] held
+    /// (when both did, the step passes stopTime).
     #[cold]
-    fn step_argument_error(&self, t: f64, h: f64) -> FmiError {
-        let time = self.s.time;
-        FmiError::error(if !(h.is_finite() && h > 0.0) {
+    fn step_argument_error(&self, t: f64, h: f64, step_ok: bool, start_ok: bool) -> FmiError {
+        FmiError::error(if !step_ok {
             format!("fmi2DoStep: communicationStepSize {h} is not a positive finite number")
-        } else if !t.is_finite() || (t - time).abs() > 1e-9 * time.abs().max(1.0) {
+        } else if !start_ok {
             format!(
-                "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {time} s"
+                "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {} s",
+                self.s.time
             )
         } else {
             format!(

@@ -388,6 +388,8 @@ fn structured_name_ok(name: &str) -> bool {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn ranges_accept_exactly_their_definitions() {
         let tiny = f64::from_bits(1);
@@ -429,8 +431,6 @@ mod tests {
             }
         }
     }
-
-    use super::*;
 
     #[test]
     fn structured_names() {

@@ -8,6 +8,7 @@
 //! Needs the FMUs (`bash scripts/build-fmus`). Times are the best of `REPEATS` (shared machine).
 //! Environment: SRTHS_BENCH_SAMPLES (campaign runs per measurement, default 8).
 
+use common::thread_cpu;
 use srths::backend::Backend;
 use srths::campaign::{CampaignSpec, design::lhs_design, run_campaign};
 use srths::excitation::{Excitation, ExcitationSettings};
@@ -28,12 +29,6 @@ use std::time::Instant;
 mod common;
 
 const REPEATS: usize = 3;
-
-/// CPU time (s) of the calling thread: on a shared machine the wall time includes waiting for
-/// the cores, the CPU time does not.
-fn thread_cpu() -> f64 {
-    cpu_time::ThreadTime::now().as_duration().as_secs_f64()
-}
 
 /// CPU time (s) of the whole process, all threads.
 fn process_cpu() -> f64 {
@@ -75,17 +70,6 @@ extern "C" fn empty_step(_: *mut c_void, _: f64, _: f64, _: c_int) -> c_int {
 /// as bare indirect calls of empty C functions, no importer, no FMU).
 fn call_floor() -> (f64, f64) {
     const FLOOR_STEPS: usize = 2_000_000;
-    let best = |step: &mut dyn FnMut(usize)| {
-        (0..3)
-            .map(|_| {
-                let c0 = thread_cpu();
-                for k in 0..FLOOR_STEPS {
-                    step(k);
-                }
-                (thread_cpu() - c0) / FLOOR_STEPS as f64
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
     let folder = tempfile::tempdir().unwrap();
     let fmu = Fmu::open(common::integrator_fmu(folder.path())).unwrap();
     let (u, x) = (fmu.real_ref("u").unwrap(), fmu.real_ref("x").unwrap());
@@ -94,7 +78,7 @@ fn call_floor() -> (f64, f64) {
         .collect();
     let h = 1.0 / 4096.0;
     let mut out = [0.0];
-    let importer = best(&mut |k| {
+    let importer = common::best_per_call(FLOOR_STEPS, |k| {
         for unit in &mut units {
             unit.set_real(&[u], &[black_box(1e-3)]).unwrap();
             unit.do_step(k as f64 * h, h).unwrap();
@@ -107,7 +91,7 @@ fn call_floor() -> (f64, f64) {
     let transfer = black_box(empty_transfer as Transfer);
     let step = black_box(empty_step as Step);
     let (component, vr, mut value) = (std::ptr::null_mut(), [u], [1e-3]);
-    let bare = best(&mut |k| {
+    let bare = common::best_per_call(FLOOR_STEPS, |k| {
         for _ in 0..3 {
             black_box(transfer(component, vr.as_ptr(), 1, value.as_mut_ptr()));
             black_box(step(component, k as f64 * h, h, 0));

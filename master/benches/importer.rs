@@ -14,27 +14,6 @@ mod common;
 const H: f64 = 1.0 / 4096.0;
 const STEPS: usize = 1_000_000;
 
-/// CPU time consumed by the calling thread (s).
-fn thread_cpu_seconds() -> f64 {
-    cpu_time::ThreadTime::now().as_duration().as_secs_f64()
-}
-
-/// Best of three passes of `STEPS` calls of `step(n)`, in s per call.
-fn best_of_three(mut step: impl FnMut(usize)) -> f64 {
-    for n in 0..STEPS / 10 {
-        step(n);
-    }
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let start = thread_cpu_seconds();
-        for n in 0..STEPS {
-            step(n);
-        }
-        best = best.min((thread_cpu_seconds() - start) / STEPS as f64);
-    }
-    best
-}
-
 fn input(n: usize) -> f64 {
     black_box((n & 1023) as f64 * 1e-3 - 0.5)
 }
@@ -48,7 +27,7 @@ fn importer_floor() -> f64 {
     let refs = ["k", "u", "x"].map(|name| fmu.real_ref(name).unwrap());
     let mut instance = fmu.instantiate("floor", false).unwrap();
     let mut values = [0.0; 3];
-    best_of_three(|n| {
+    common::best_per_call(STEPS, |n| {
         instance.set_real(&refs[..2], &[1.0, input(n)]).unwrap();
         instance.do_step(n as f64 * H, H).unwrap();
         instance.get_real(&refs, &mut values).unwrap();
@@ -77,7 +56,7 @@ fn main() {
     let mut values = [0.0; 9];
     // The FMU checks that each step starts where the last ended: count steps across passes.
     let mut done = 0u64;
-    let through_fmu = best_of_three(|n| {
+    let through_fmu = common::best_per_call(STEPS, |n| {
         instance.set_real(&inputs, &[input(n), 50.0]).unwrap();
         instance.do_step(done as f64 * H, H).unwrap();
         done += 1;
@@ -87,12 +66,12 @@ fn main() {
 
     let x1 = [outputs[0]];
     let mut one = [0.0];
-    let get_one = best_of_three(|_| {
+    let get_one = common::best_per_call(STEPS, |_| {
         instance.get_real(&x1, &mut one).unwrap();
         black_box(&one);
     });
     let f_ref = [inputs[1]];
-    let set_one = best_of_three(|n| {
+    let set_one = common::best_per_call(STEPS, |n| {
         instance.set_real(&f_ref, &[input(n)]).unwrap();
     });
     println!(
@@ -102,7 +81,7 @@ fn main() {
     );
 
     let mut plain = Structure::new(&StructureParams::NOMINAL).unwrap();
-    let direct = best_of_three(|n| {
+    let direct = common::best_per_call(STEPS, |n| {
         let a_g = input(n);
         plain.step(a_g, 50.0, H);
         let (x, v, a) = (

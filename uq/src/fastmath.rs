@@ -124,7 +124,7 @@ pub fn sum_lanes(acc: [f64; 8]) -> f64 {
     s
 }
 
-/// Dot product (eight lanes, AVX2 when available).
+/// Dot product with the lanes of [`dot_lanes`], in the AVX-512 / AVX2 build the CPU has.
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     dot_lanes(a, b)

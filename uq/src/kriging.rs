@@ -22,6 +22,16 @@ pub enum MaternFamily {
     Matern32,
 }
 
+impl MaternFamily {
+    /// The constant c of r in terms of s = c h: sqrt 5 (5/2) or sqrt 3 (3/2).
+    pub fn constant(self) -> f64 {
+        match self {
+            MaternFamily::Matern52 => 5f64.sqrt(),
+            MaternFamily::Matern32 => 3f64.sqrt(),
+        }
+    }
+}
+
 /// How the correlation lengths combine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Anisotropy {
@@ -42,33 +52,21 @@ impl Kernel {
     /// One-dimensional Matern correlation at scaled distance h >= 0.
     #[inline]
     pub fn matern(&self, h: f64) -> f64 {
+        let s = self.family.constant() * h;
         match self.family {
-            MaternFamily::Matern52 => {
-                let s = 5f64.sqrt() * h;
-                (1.0 + s + s * s / 3.0) * (-s).exp()
-            }
-            MaternFamily::Matern32 => {
-                let s = 3f64.sqrt() * h;
-                (1.0 + s) * (-s).exp()
-            }
+            MaternFamily::Matern52 => (1.0 + s + s * s / 3.0) * (-s).exp(),
+            MaternFamily::Matern32 => (1.0 + s) * (-s).exp(),
         }
-    }
-
-    /// Correlation between two (standardised) points with correlation lengths `theta`.
-    #[inline]
-    pub fn correlation(&self, a: &[f64], b: &[f64], theta: &[f64]) -> f64 {
-        let inv: Vec<f64> = theta.iter().map(|t| 1.0 / t).collect();
-        self.correlation_scaled(a.iter().zip(b).map(|(x, y)| x - y), &inv)
     }
 
     /// Correlation from the coordinate differences and the inverse correlation lengths. The
     /// separable product needs a single exponential: prod_i poly(s_i) * exp(-sum_i s_i).
     #[inline]
     pub fn correlation_scaled<I: Iterator<Item = f64>>(&self, diffs: I, inv_theta: &[f64]) -> f64 {
-        let (c, five) = match self.family {
-            MaternFamily::Matern52 => (5f64.sqrt(), true),
-            MaternFamily::Matern32 => (3f64.sqrt(), false),
-        };
+        let (c, five) = (
+            self.family.constant(),
+            self.family == MaternFamily::Matern52,
+        );
         match self.anisotropy {
             Anisotropy::Separable => {
                 let mut poly = 1.0;
@@ -286,56 +284,6 @@ impl KrigingData {
 
     fn dims(&self) -> usize {
         self.shift.len()
-    }
-
-    /// Correlation matrix plus nugget on the diagonal (vectorised over the pairs).
-    pub fn correlation_matrix(&self, kernel: &Kernel, theta: &[f64], nugget: f64) -> DMatrix<f64> {
-        let n = self.x.len();
-        let pairs = n * (n - 1) / 2;
-        let (c, five) = match kernel.family {
-            MaternFamily::Matern52 => (5f64.sqrt(), true),
-            MaternFamily::Matern32 => (3f64.sqrt(), false),
-        };
-        let mut acc = vec![0.0; pairs];
-        let mut poly = vec![1.0; pairs];
-        for (k, t) in theta.iter().enumerate() {
-            let col = &self.diffs_by_input[k * pairs..(k + 1) * pairs];
-            match kernel.anisotropy {
-                Anisotropy::Separable => {
-                    let ck = c / t;
-                    for ((a, p), &dk) in acc.iter_mut().zip(poly.iter_mut()).zip(col) {
-                        let s = dk.abs() * ck;
-                        *p *= if five {
-                            1.0 + s + s * s * (1.0 / 3.0)
-                        } else {
-                            1.0 + s
-                        };
-                        *a += s;
-                    }
-                }
-                Anisotropy::Ellipsoidal => {
-                    let ik = 1.0 / (t * t);
-                    for (a, &dk) in acc.iter_mut().zip(col) {
-                        *a += dk * dk * ik;
-                    }
-                }
-            }
-        }
-        let mut r = DMatrix::zeros(n, n);
-        let mut q = 0;
-        for i in 0..n {
-            r[(i, i)] = 1.0 + nugget;
-            for j in 0..i {
-                let v = match kernel.anisotropy {
-                    Anisotropy::Separable => poly[q] * (-acc[q]).exp(),
-                    Anisotropy::Ellipsoidal => kernel.matern(acc[q].sqrt()),
-                };
-                q += 1;
-                r[(i, j)] = v;
-                r[(j, i)] = v;
-            }
-        }
-        r
     }
 }
 

@@ -42,13 +42,6 @@ pub(crate) fn with_workspace<T>(f: impl FnOnce(&mut Workspace) -> T) -> T {
     WORK.with(|w| f(&mut w.borrow_mut()))
 }
 
-fn kernel_constant(kernel: &Kernel) -> f64 {
-    match kernel.family {
-        MaternFamily::Matern52 => 5f64.sqrt(),
-        MaternFamily::Matern32 => 3f64.sqrt(),
-    }
-}
-
 /// Correlation of every pair and, for the ellipsoidal kernel, the factor
 /// c^2 (1 + s) / 3 e^-s (5/2) or c^2 e^-s (3/2) of its derivative.
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
@@ -60,7 +53,7 @@ fn pair_correlations(
     aux: &mut [f64],
 ) {
     let pairs = corr.len();
-    let c = kernel_constant(kernel);
+    let c = kernel.family.constant();
     let five = kernel.family == MaternFamily::Matern52;
     corr.fill(0.0);
     match kernel.anisotropy {
@@ -170,7 +163,7 @@ pub(crate) fn evaluate(
         }
     }
     let sigma2 = dot(&work.resid, &work.resid) / n as f64;
-    if sigma2.is_nan() || sigma2 <= 0.0 || !sigma2.is_finite() {
+    if !(sigma2.is_finite() && sigma2 > 0.0) {
         return false;
     }
     let logdet: f64 = (0..n).map(|i| work.l[i * n + i].ln()).sum::<f64>() * 2.0;
@@ -209,7 +202,7 @@ pub(crate) fn gradient(
             q += 1;
         }
     }
-    let c = kernel_constant(kernel);
+    let c = kernel.family.constant();
     let five = kernel.family == MaternFamily::Matern52;
     match kernel.anisotropy {
         Anisotropy::Ellipsoidal => {

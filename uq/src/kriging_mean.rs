@@ -35,10 +35,7 @@ impl MeanPredictor {
         beta: &[f64],
         gamma: &[f64],
     ) -> Self {
-        let c = match kernel.family {
-            MaternFamily::Matern52 => 5f64.sqrt(),
-            MaternFamily::Matern32 => 3f64.sqrt(),
-        };
+        let c = kernel.family.constant();
         let w: Vec<f64> = theta.iter().map(|t| c / t).collect();
         let cols = (0..w.len())
             .flat_map(|k| x.iter().map(move |r| r[k]))

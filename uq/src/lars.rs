@@ -254,7 +254,7 @@ pub fn hybrid_lars_columns(
     }
     let ymean = y.iter().sum::<f64>() / n as f64;
     let var_y = y.iter().map(|v| (v - ymean).powi(2)).sum::<f64>() / (n as f64 - 1.0);
-    if var_y.is_nan() || var_y <= 0.0 || !var_y.is_finite() {
+    if !(var_y.is_finite() && var_y > 0.0) {
         return Err("lars: the responses have no (finite) variance".into());
     }
     let raw = |j: usize| &cols[j * n..(j + 1) * n];
@@ -263,7 +263,8 @@ pub fn hybrid_lars_columns(
     let mut xs = CENTRED.with(|b| std::mem::take(&mut *b.borrow_mut()));
     xs.clear();
     xs.extend_from_slice(&cols[n..]);
-    let mut usable = vec![true; m];
+    // columns that cannot enter: constant ones now, active and numerically dependent ones later
+    let mut excluded = vec![false; m];
     for (j, v) in xs.chunks_exact_mut(n).enumerate() {
         let mean = sum_lanes16(v) / n as f64;
         v.iter_mut().for_each(|x| *x -= mean);
@@ -272,7 +273,7 @@ pub fn hybrid_lars_columns(
             let inv = 1.0 / nrm;
             v.iter_mut().for_each(|x| *x *= inv);
         } else {
-            usable[j] = false;
+            excluded[j] = true;
         }
     }
     let col = |j: usize| &xs[j * n..(j + 1) * n];
@@ -305,10 +306,8 @@ pub fn hybrid_lars_columns(
     let mut u = vec![0.0; n];
     let mut a = vec![0.0; m];
     let mut gbuf = vec![0.0; m];
-    // columns that cannot enter: active ones and numerically dependent ones
-    let mut excluded: Vec<bool> = usable.iter().map(|&u| !u).collect();
     let mut step = 0usize;
-    let mut next = argmax_abs(&c, &in_active, &usable);
+    let mut next = argmax_abs(&c, &excluded);
     while let Some(j) = next {
         if step >= max_steps {
             break;
@@ -319,9 +318,8 @@ pub fn hybrid_lars_columns(
         forward_sub(&chol, &mut xa);
         let d2 = dot(col(j), col(j)) - dot(&xa, &xa);
         if d2 <= 1e-12 {
-            usable[j] = false;
             excluded[j] = true;
-            next = argmax_abs(&c, &in_active, &usable);
+            next = argmax_abs(&c, &excluded);
             continue;
         }
         chol.extend_from_slice(&xa);
@@ -376,7 +374,7 @@ pub fn hybrid_lars_columns(
         for jj in 0..m {
             if in_active[jj] {
                 c[jj] -= gamma * aa * c[jj].signum();
-            } else if usable[jj] {
+            } else if !excluded[jj] {
                 c[jj] -= gamma * a[jj];
             }
         }
@@ -419,11 +417,12 @@ fn step_lengths(c: &[f64], a: &[f64], excluded: &[bool], cmax: f64, aa: f64, out
     }
 }
 
-fn argmax_abs(c: &[f64], in_active: &[bool], usable: &[bool]) -> Option<usize> {
+/// The column of largest |c_j| among those not excluded.
+fn argmax_abs(c: &[f64], excluded: &[bool]) -> Option<usize> {
     let mut best = None;
     let mut bv = -1.0;
     for j in 0..c.len() {
-        if !in_active[j] && usable[j] && c[j].abs() > bv {
+        if !excluded[j] && c[j].abs() > bv {
             bv = c[j].abs();
             best = Some(j);
         }

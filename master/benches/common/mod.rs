@@ -1,9 +1,32 @@
-//! Shared by the benches: the importer's hand-written C test FMU (csrc/test_fmu/integrator.c,
-//! whose functions do almost nothing and check nothing) packed as an FMU, to measure the cost
-//! of the FMI calls themselves.
+//! Shared by the benches: the thread CPU clock, a best-of-three timer, and the importer's
+//! hand-written C test FMU (csrc/test_fmu/integrator.c, whose functions do almost nothing and
+//! check nothing) packed as an FMU, to measure the cost of the FMI calls themselves.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+/// CPU time (s) consumed by the calling thread: on a shared machine the wall time includes
+/// waiting for the cores, the CPU time does not.
+pub fn thread_cpu() -> f64 {
+    cpu_time::ThreadTime::now().as_duration().as_secs_f64()
+}
+
+/// Thread CPU time (s) per call of `step(k)`, k = 0..calls: the best of three passes after a
+/// warm-up of calls / 10.
+pub fn best_per_call(calls: usize, mut step: impl FnMut(usize)) -> f64 {
+    for k in 0..calls / 10 {
+        step(k);
+    }
+    (0..3)
+        .map(|_| {
+            let start = thread_cpu();
+            for k in 0..calls {
+                step(k);
+            }
+            (thread_cpu() - start) / calls as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
 
 /// Writes `integrator.fmu` into `folder` and returns its path.
 pub fn integrator_fmu(folder: &Path) -> PathBuf {
