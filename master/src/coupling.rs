@@ -1,9 +1,9 @@
 //! The Jacobi fixed-step co-simulation (MODEL.md section 4): at each communication point t_k the
 //! master reads every unit's outputs, sets every unit's inputs from them according to the wiring
-//! table, then steps every unit from t_k to t_k + h. Generic over [`Substructure`].
+//! connections, then steps every unit from t_k to t_k + h. Generic over [`Substructure`].
 
+use crate::study::{Connection, Port, Signal};
 use crate::substructure::{Substructure, VarHandle};
-use crate::wiring::{Connection, Port, Probe};
 use anyhow::{Context, Result, bail};
 
 /// Where a value lives in the read buffers: unit index and slot in that unit's output list.
@@ -16,7 +16,7 @@ struct Slot {
 /// Per-unit exchange buffers, resolved once.
 struct UnitPlan {
     out_handles: Vec<VarHandle>,
-    out_names: Vec<&'static str>,
+    out_names: Vec<String>,
     out_values: Vec<f64>,
     in_handles: Vec<VarHandle>,
     in_values: Vec<f64>,
@@ -25,8 +25,8 @@ struct UnitPlan {
 /// Recorded signals: `time` (s) and one column per probe, sampled at t_k, k = 0..=n.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Series {
-    /// Column names (the probes' `column`).
-    pub names: Vec<&'static str>,
+    /// Column names (the signals' `column`).
+    pub names: Vec<String>,
     /// Sample times (s).
     pub time: Vec<f64>,
     /// One vector per probe, aligned with `time`.
@@ -49,7 +49,7 @@ pub struct Coupling {
     plans: Vec<UnitPlan>,
     /// (source slot, destination unit, destination input index)
     routes: Vec<(Slot, usize, usize)>,
-    probes: Vec<(Slot, &'static str)>,
+    probes: Vec<(Slot, String)>,
 }
 
 fn unit_index(units: &[Box<dyn Substructure>], port: &Port) -> Result<usize> {
@@ -65,7 +65,7 @@ impl Coupling {
     pub fn new(
         units: Vec<Box<dyn Substructure>>,
         connections: &[Connection],
-        probes: &[Probe],
+        probes: &[Signal],
     ) -> Result<Coupling> {
         let mut plans: Vec<UnitPlan> = units
             .iter()
@@ -83,8 +83,8 @@ impl Coupling {
             let index = match plan.out_names.iter().position(|n| *n == port.var) {
                 Some(i) => i,
                 None => {
-                    plan.out_handles.push(units[unit].output(port.var)?);
-                    plan.out_names.push(port.var);
+                    plan.out_handles.push(units[unit].output(&port.var)?);
+                    plan.out_names.push(port.var.clone());
                     plan.out_values.push(f64::NAN);
                     plan.out_names.len() - 1
                 }
@@ -98,16 +98,16 @@ impl Coupling {
             if fed.contains(&c.to) {
                 bail!("input {}.{} is fed by two connections", c.to.unit, c.to.var);
             }
-            fed.push(c.to);
+            fed.push(c.to.clone());
             let dst = unit_index(&units, &c.to)?;
-            let handle = units[dst].input(c.to.var)?;
+            let handle = units[dst].input(&c.to.var)?;
             plans[dst].in_handles.push(handle);
             plans[dst].in_values.push(f64::NAN);
             routes.push((src, dst, plans[dst].in_handles.len() - 1));
         }
         let mut probe_slots = Vec::with_capacity(probes.len());
         for p in probes {
-            probe_slots.push((read_slot(&mut plans, &p.port)?, p.column));
+            probe_slots.push((read_slot(&mut plans, &p.port)?, p.column.clone()));
         }
         Ok(Coupling {
             units,
@@ -145,7 +145,7 @@ impl Coupling {
     /// message naming the unit, the variable and the time.
     pub fn run(&mut self, n_steps: usize, h: f64) -> Result<Series> {
         let mut series = Series {
-            names: self.probes.iter().map(|(_, c)| *c).collect(),
+            names: self.probes.iter().map(|(_, c)| c.clone()).collect(),
             time: Vec::with_capacity(n_steps + 1),
             columns: vec![Vec::with_capacity(n_steps + 1); self.probes.len()],
         };
@@ -222,26 +222,32 @@ pub(crate) mod tests {
         })
     }
 
-    const fn port(unit: &'static str, var: &'static str) -> Port {
-        Port { unit, var }
+    fn port(unit: &str, var: &str) -> Port {
+        Port::new(unit, var)
+    }
+
+    fn probe(column: &str, port: Port) -> Signal {
+        Signal {
+            column: column.into(),
+            port,
+            at: crate::study::Loc::cli("test"),
+        }
     }
 
     #[test]
     fn jacobi_delays_each_hop_by_one_step() {
         // ground -> a -> b: Jacobi reads all outputs before any step, so b sees the ground two
         // steps late (Gauss-Seidel would give one).
-        let e = crate::excitation::Excitation {
-            step: 1.0,
-            accel: (0..10).map(|k| (k * k) as f64).collect(),
-        };
+        let accel: Vec<f64> = (0..10).map(|k| (k * k) as f64).collect();
         let units = vec![
             delay("b", 1.0),
-            Box::new(crate::substructure::GroundMotionUnit::new(&e)) as Box<dyn Substructure>,
+            Box::new(crate::substructure::GroundMotionUnit::new(std::sync::Arc::new(accel)))
+                as Box<dyn Substructure>,
             delay("a", 2.0),
         ];
         let conns = [
             Connection {
-                from: port("ground", "a_g"),
+                from: port("excitation", "a_g"),
                 to: port("a", "u"),
             },
             Connection {
@@ -249,16 +255,7 @@ pub(crate) mod tests {
                 to: port("b", "u"),
             },
         ];
-        let probes = [
-            Probe {
-                column: "g",
-                port: port("ground", "a_g"),
-            },
-            Probe {
-                column: "b",
-                port: port("b", "y"),
-            },
-        ];
+        let probes = [probe("g", port("excitation", "a_g")), probe("b", port("b", "y"))];
         let mut c = Coupling::new(units, &conns, &probes).unwrap();
         let s = c.run(9, 1.0).unwrap();
         assert_eq!(s.time.len(), 10);

@@ -35,6 +35,8 @@ pub struct Excitation {
     pub step: f64,
     /// Samples a_g(k * step), k = 0..=n_steps (m/s^2).
     pub accel: Vec<f64>,
+    /// Time of the last record sample used, where the zero tail begins (s).
+    pub record_end: f64,
 }
 
 impl Excitation {
@@ -46,6 +48,12 @@ impl Excitation {
     /// Simulated time of the run (s).
     pub fn duration(&self) -> f64 {
         self.n_steps() as f64 * self.step
+    }
+
+    /// Number of leading samples within the record, t_k = k step <= [`Excitation::record_end`]
+    /// (the QoI window `record`).
+    pub fn record_samples(&self) -> usize {
+        ((self.record_end / self.step * (1.0 + 1e-12)).floor() as usize + 1).min(self.accel.len())
     }
 
     /// Builds the excitation: the record (cut at `max_duration` if given) times `intensity`,
@@ -99,6 +107,7 @@ impl Excitation {
         Ok(Excitation {
             step: s.step,
             accel: out,
+            record_end: end,
         })
     }
 }
@@ -159,7 +168,10 @@ mod tests {
             tail: 0.5,
             ..Default::default()
         };
-        assert_eq!(Excitation::new(&r, &s).unwrap().n_steps(), 10240);
+        let e = Excitation::new(&r, &s).unwrap();
+        assert_eq!(e.n_steps(), 10240);
+        // The record ends at 2 s (sample 100 at 0.02 s): samples 0..=8192 lie within it.
+        assert_eq!((e.record_end, e.record_samples()), (2.0, 8193));
         let bad = ExcitationSettings {
             intensity: -1.0,
             ..Default::default()

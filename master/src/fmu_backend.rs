@@ -1,18 +1,19 @@
-//! The FMU back end: the three FMI 2.0 Co-Simulation FMUs loaded with [`crate::importer`].
-//! Variables are resolved by name from each model description; nothing assumes a value
-//! reference.
+//! The FMU back end: any FMI 2.0 Co-Simulation FMUs, one per unit of the study, loaded with
+//! [`crate::importer`]. Variables are resolved by name from each model description; nothing
+//! assumes a value reference, and nothing here knows which models the FMUs hold.
 
 use crate::backend::{Backend, UnitFactory};
-use crate::importer::{Causality, Fmu, Instance, VariableType};
+use crate::importer::{Causality, Fmu, Instance, ModelDescription, VariableType};
+use crate::study::UnitSpec;
 use crate::substructure::{Substructure, VarHandle};
-use crate::wiring::{CONTROLLER, DAMPER, ParameterValue, STRUCTURE};
+use crate::system::{Assignment, TypedValue};
 use anyhow::{Context, Result, bail};
 use sha2::{Digest, Sha256};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The default FMU folder: `build/fmus` under the workspace root (where `scripts/build-fmus`
-/// puts them), fixed at compile time; override with `--fmu-dir`.
+/// puts them), fixed at compile time; override with `--fmu-dir` or `$SRTHS_FMU_DIR`.
 pub const DEFAULT_FMU_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../build/fmus");
 
 /// `$SRTHS_FMU_DIR` if set (as `scripts/build-fmus` honours it), else [`DEFAULT_FMU_DIR`].
@@ -22,16 +23,9 @@ pub fn default_fmu_dir() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(DEFAULT_FMU_DIR))
 }
 
-/// The units and their FMU files (`<dir>/srths_<unit>.fmu`).
-pub const FMU_FILES: [(&str, &str); 3] = [
-    (STRUCTURE, "srths_structure.fmu"),
-    (DAMPER, "srths_damper.fmu"),
-    (CONTROLLER, "srths_controller.fmu"),
-];
-
 /// One initialised FMU instance as a coupled unit.
 struct FmuUnit {
-    name: &'static str,
+    name: String,
     fmu: Arc<Fmu>,
     instance: Instance,
 }
@@ -52,12 +46,12 @@ fn real_ref(fmu: &Fmu, unit: &str, var: &str, causality: &[Causality]) -> Result
 
 impl Substructure for FmuUnit {
     fn name(&self) -> &str {
-        self.name
+        &self.name
     }
     fn input(&self, var: &str) -> Result<VarHandle> {
         Ok(VarHandle(real_ref(
             &self.fmu,
-            self.name,
+            &self.name,
             var,
             &[Causality::Input],
         )?))
@@ -65,9 +59,9 @@ impl Substructure for FmuUnit {
     fn output(&self, var: &str) -> Result<VarHandle> {
         Ok(VarHandle(real_ref(
             &self.fmu,
-            self.name,
+            &self.name,
             var,
-            &[Causality::Output],
+            &[Causality::Output, Causality::CalculatedParameter],
         )?))
     }
     fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
@@ -85,55 +79,99 @@ impl Substructure for FmuUnit {
     }
 }
 
-/// A worker's own copies of the three FMUs (each `Fmu::open` unpacks and loads its own binary,
-/// as the importer recommends for parallel workers); every run instantiates them afresh.
+/// The assignments of one unit, grouped by type: what a set call per type takes.
+#[derive(Default)]
+pub struct Grouped {
+    /// (value references, values) of the Real parameters.
+    pub real: (Vec<u32>, Vec<f64>),
+    /// Integer parameters.
+    pub integer: (Vec<u32>, Vec<i32>),
+    /// Boolean parameters.
+    pub boolean: (Vec<u32>, Vec<bool>),
+    /// String parameters.
+    pub string: (Vec<u32>, Vec<String>),
+}
+
+impl Grouped {
+    /// The assignments of unit `unit` among `params`.
+    pub fn of(unit: usize, params: &[Assignment]) -> Grouped {
+        let mut g = Grouped::default();
+        for a in params.iter().filter(|a| a.unit == unit) {
+            match &a.value {
+                TypedValue::Real(x) => {
+                    g.real.0.push(a.vr);
+                    g.real.1.push(*x);
+                }
+                TypedValue::Integer(i) => {
+                    g.integer.0.push(a.vr);
+                    g.integer.1.push(*i);
+                }
+                TypedValue::Boolean(b) => {
+                    g.boolean.0.push(a.vr);
+                    g.boolean.1.push(*b);
+                }
+                TypedValue::String(s) => {
+                    g.string.0.push(a.vr);
+                    g.string.1.push(s.clone());
+                }
+            }
+        }
+        g
+    }
+}
+
+/// A worker's own copies of the FMUs (each `Fmu::open` unpacks and loads its own binary, as
+/// the importer recommends for parallel workers); every run instantiates them afresh.
 pub struct FmuFactory {
-    fmus: Vec<(&'static str, Arc<Fmu>)>,
+    fmus: Vec<(String, Arc<Fmu>)>,
     runs: u64,
 }
 
 impl FmuFactory {
-    /// Opens the three FMUs in `dir`.
-    pub fn open(dir: &Path) -> Result<FmuFactory> {
+    /// Opens the FMU of each unit.
+    pub fn open(units: &[UnitSpec]) -> Result<FmuFactory> {
         let mut fmus = Vec::new();
-        for (unit, file) in FMU_FILES {
-            let path = dir.join(file);
-            if !path.is_file() {
+        for u in units {
+            if !u.fmu.is_file() {
                 bail!(
-                    "FMU {} not found (build them with `bash scripts/build-fmus`, or pass --fmu-dir)",
-                    path.display()
+                    "{}: FMU {} not found (build srths's own with `scripts/build-fmus`, or pass --fmu-dir)",
+                    u.at,
+                    u.fmu.display()
                 );
             }
-            fmus.push((unit, Arc::new(Fmu::open(&path)?)));
+            let fmu = Fmu::open(&u.fmu).with_context(|| format!("{}: unit {}", u.at, u.name))?;
+            fmus.push((u.name.clone(), Arc::new(fmu)));
         }
         Ok(FmuFactory { fmus, runs: 0 })
     }
 }
 
 impl UnitFactory for FmuFactory {
-    fn build(&mut self, params: &[ParameterValue]) -> Result<Vec<Box<dyn Substructure>>> {
+    fn build(&mut self, params: &[Assignment]) -> Result<Vec<Box<dyn Substructure>>> {
         self.runs += 1;
-        if let Some(p) = params
-            .iter()
-            .find(|p| !self.fmus.iter().any(|(u, _)| *u == p.port.unit))
-        {
-            bail!("no unit {:?} for parameter {:?}", p.port.unit, p.port.var);
-        }
-        let mut units: Vec<Box<dyn Substructure>> = Vec::with_capacity(3);
-        for (unit, fmu) in &self.fmus {
+        let mut units: Vec<Box<dyn Substructure>> = Vec::with_capacity(self.fmus.len());
+        for (i, (unit, fmu)) in self.fmus.iter().enumerate() {
             let fmu = Arc::clone(fmu);
             let mut instance = fmu.instantiate(&format!("{unit}-{}", self.runs), false)?;
             instance.setup_experiment(0.0, None)?;
-            let mut refs = Vec::new();
-            let mut values = Vec::new();
-            for p in params.iter().filter(|p| p.port.unit == *unit) {
-                refs.push(real_ref(&fmu, unit, p.port.var, &[Causality::Parameter])?);
-                values.push(p.value);
+            let g = Grouped::of(i, params);
+            let ctx = || format!("setting the parameters of {unit}");
+            if !g.real.0.is_empty() {
+                instance.set_real(&g.real.0, &g.real.1).with_context(ctx)?;
             }
-            if !refs.is_empty() {
+            if !g.integer.0.is_empty() {
                 instance
-                    .set_real(&refs, &values)
-                    .with_context(|| format!("setting the parameters of {unit}"))?;
+                    .set_integer(&g.integer.0, &g.integer.1)
+                    .with_context(ctx)?;
+            }
+            if !g.boolean.0.is_empty() {
+                instance
+                    .set_boolean(&g.boolean.0, &g.boolean.1)
+                    .with_context(ctx)?;
+            }
+            if !g.string.0.is_empty() {
+                let s: Vec<&str> = g.string.1.iter().map(String::as_str).collect();
+                instance.set_string(&g.string.0, &s).with_context(ctx)?;
             }
             instance
                 .enter_initialization_mode()
@@ -142,7 +180,7 @@ impl UnitFactory for FmuFactory {
                 .exit_initialization_mode()
                 .with_context(|| format!("initialising {unit}"))?;
             units.push(Box::new(FmuUnit {
-                name: unit,
+                name: unit.clone(),
                 fmu,
                 instance,
             }));
@@ -151,44 +189,45 @@ impl UnitFactory for FmuFactory {
     }
 }
 
-/// The FMU back end over the FMUs in a folder.
+/// The FMU back end over the units of a study.
 pub struct FmuBackend {
-    dir: PathBuf,
+    units: Vec<UnitSpec>,
+    descriptions: Vec<(String, ModelDescription)>,
     description: serde_json::Value,
 }
 
 impl FmuBackend {
-    /// Checks that the three FMUs open, and records their GUIDs, generation tools and the
-    /// SHA-256 of each file (the GUID names the interface; the hash pins the binary, so that a
+    /// Checks that every unit's FMU opens, and records its GUID, generation tool and the
+    /// SHA-256 of the file (the GUID names the interface; the hash pins the binary, so that a
     /// campaign does not resume on rebuilt FMUs). The folder is not recorded: the same FMUs
     /// elsewhere are the same campaign.
-    pub fn new(dir: &Path) -> Result<FmuBackend> {
-        let probe = FmuFactory::open(dir)?;
-        let fmus: serde_json::Map<String, serde_json::Value> = probe
-            .fmus
-            .iter()
-            .map(|(unit, fmu)| {
-                let md = fmu.model_description();
-                let bytes = std::fs::read(fmu.path())
-                    .with_context(|| format!("cannot read {}", fmu.path().display()))?;
-                let sha256: String = Sha256::digest(&bytes)
-                    .iter()
-                    .map(|b| format!("{b:02x}"))
-                    .collect();
-                Ok((
-                    unit.to_string(),
-                    serde_json::json!({
-                        "file_name": fmu.path().file_name().map(|n| n.to_string_lossy()),
-                        "sha256": sha256,
-                        "guid": md.guid,
-                        "model_name": md.model_name,
-                        "generation_tool": md.generation_tool,
-                    }),
-                ))
-            })
-            .collect::<Result<_>>()?;
+    pub fn new(units: &[UnitSpec]) -> Result<FmuBackend> {
+        let probe = FmuFactory::open(units)?;
+        let mut fmus = serde_json::Map::new();
+        let mut descriptions = Vec::new();
+        for (unit, fmu) in &probe.fmus {
+            let bytes = std::fs::read(fmu.path())
+                .with_context(|| format!("cannot read {}", fmu.path().display()))?;
+            let md = fmu.model_description();
+            let sha256: String = Sha256::digest(&bytes)
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect();
+            fmus.insert(
+                unit.clone(),
+                serde_json::json!({
+                    "file_name": fmu.path().file_name().map(|n| n.to_string_lossy()),
+                    "sha256": sha256,
+                    "guid": md.guid,
+                    "model_name": md.model_name,
+                    "generation_tool": md.generation_tool,
+                }),
+            );
+            descriptions.push((unit.clone(), md.clone()));
+        }
         Ok(FmuBackend {
-            dir: dir.to_path_buf(),
+            units: units.to_vec(),
+            descriptions,
             description: serde_json::json!({ "kind": "fmu", "fmus": fmus }),
         })
     }
@@ -198,7 +237,13 @@ impl Backend for FmuBackend {
     fn describe(&self) -> serde_json::Value {
         self.description.clone()
     }
+    fn model_description(&self, unit: &str) -> Option<&ModelDescription> {
+        self.descriptions
+            .iter()
+            .find(|(u, _)| u == unit)
+            .map(|(_, md)| md)
+    }
     fn factory(&self) -> Result<Box<dyn UnitFactory>> {
-        Ok(Box::new(FmuFactory::open(&self.dir)?))
+        Ok(Box::new(FmuFactory::open(&self.units)?))
     }
 }

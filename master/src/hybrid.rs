@@ -1,26 +1,29 @@
-//! One hybrid run: the units of a back end plus the ground motion, wired by
-//! [`crate::wiring::CONNECTIONS`], stepped by the Jacobi scheme.
+//! One hybrid run: the units of a back end plus the ground motion, wired by the study's
+//! connections, stepped by the Jacobi scheme.
 
 use crate::backend::UnitFactory;
 use crate::coupling::{Coupling, Series};
+use crate::study::{Connection, Signal};
 use crate::substructure::{GroundMotionUnit, Substructure};
-use crate::wiring::{CONNECTIONS, ParameterValue, Probe};
+use crate::system::Assignment;
 use anyhow::{Result, anyhow};
 use std::sync::Arc;
 
-/// Runs the hybrid loop over the whole excitation (`accel`, sampled every `step` seconds) and
-/// records `probes`. A panic inside a unit is turned into an error, so that a campaign goes on.
+/// Runs the hybrid loop over the whole excitation (`accel`, sampled every `step` seconds) with
+/// `params` set before initialisation, and records `probes`. A panic inside a unit is turned
+/// into an error, so that a campaign goes on.
 pub fn run_hybrid(
     factory: &mut dyn UnitFactory,
-    params: &[ParameterValue],
+    params: &[Assignment],
     accel: &Arc<Vec<f64>>,
     step: f64,
-    probes: &[Probe],
+    connections: &[Connection],
+    probes: &[Signal],
 ) -> Result<Series> {
     let run = std::panic::AssertUnwindSafe(|| -> Result<Series> {
         let mut units = factory.build(params)?;
-        units.push(Box::new(GroundMotionUnit::shared(accel.clone())) as Box<dyn Substructure>);
-        let mut coupling = Coupling::new(units, CONNECTIONS, probes)?;
+        units.push(Box::new(GroundMotionUnit::new(accel.clone())) as Box<dyn Substructure>);
+        let mut coupling = Coupling::new(units, connections, probes)?;
         coupling.run(accel.len() - 1, step)
     });
     match std::panic::catch_unwind(run) {

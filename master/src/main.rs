@@ -1,16 +1,16 @@
-//! `srths`: hybrid runs and stochastic campaigns of the vSRTHS model.
+//! `srths`: hybrid runs, stochastic campaigns and surrogates of a study (a TOML file; the
+//! paper's study is built in).
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use srths::backend::Backend;
-use srths::campaign::{self, CampaignSpec, design};
-use srths::excitation::{Excitation, ExcitationSettings};
-use srths::fmu_backend::{DEFAULT_FMU_DIR, FmuBackend};
-use srths::record::{AccelUnit, Record, RecordFormat};
-use srths::rust_backend::RustBackend;
-use srths::wiring::RUN_PROBES;
-use std::path::PathBuf;
-use std::sync::Arc;
+use srths::campaign::{self, CampaignSettings, CampaignSpec};
+use srths::fmu_backend::DEFAULT_FMU_DIR;
+use srths::plots::FigureSignals;
+use srths::record::{AccelUnit, RecordFormat};
+use srths::study::{EXCITATION, RecordSource, Stat, Study};
+use srths::system::System;
+use srths::{BackendKind, Session};
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(
@@ -25,55 +25,82 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// One deterministic hybrid run at nominal parameters: time series CSV + JSON summary.
+    /// One deterministic hybrid run of the study at its parameters: time series CSV + JSON
+    /// summary.
     Run(RunArgs),
-    /// Latin Hypercube campaign over the six lognormal inputs, one hybrid run per sample
-    /// (resumable: rerun the same command after an interruption).
+    /// The study's campaign: one hybrid run per design sample (resumable: rerun the same
+    /// command after an interruption).
     Campaign(CampaignArgs),
     /// PCE and Kriging surrogates of a campaign's QoIs, validation, Sobol' indices and
-    /// densities (srths_uq::surrogate_command).
+    /// densities; inputs, distributions and QoIs come from the campaign's campaign.json.
     Surrogate(SurrogateCli),
+    /// Study files: `srths study check FILE`.
+    Study {
+        #[command(subcommand)]
+        command: StudyCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum StudyCommand {
+    /// Opens the FMUs and checks every unit, variable, causality, type, declared range,
+    /// connection and distribution of a study; prints the resolved wiring, parameters and
+    /// inputs.
+    Check(CheckArgs),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum BackendKind {
-    /// The three FMUs through the FMI 2.0 importer.
+enum BackendArg {
+    /// The study's FMUs through the FMI 2.0 importer.
     Fmu,
-    /// The same models in-process through the Rust crates (no FMI boundary).
+    /// The same models in-process through srths_fmi::Instance (srths's own models only).
     Rust,
 }
 
 #[derive(Args, Clone)]
-struct Common {
-    /// Ground-motion record (two-column text or PEER .AT2); default: the built-in El Centro
-    /// 1940 N-S record (quakeio, BSD).
+struct StudyArgs {
+    /// Study file (TOML; see studies/README.md). Default: the paper's study
+    /// (studies/paper.toml, built in).
     #[arg(long)]
-    record: Option<PathBuf>,
-    /// Record format.
-    #[arg(long, value_enum, default_value = "auto")]
-    format: RecordFormat,
-    /// Unit of a text record's acceleration column (AT2 files are in g).
-    #[arg(long, value_enum, default_value = "g")]
-    units: AccelUnit,
-    /// 0-based column of the acceleration in a text record (column 0 is time).
-    #[arg(long, default_value_t = 1)]
-    column: usize,
-    /// Intensity: scale factor on the record.
-    #[arg(long, default_value_t = 0.4)]
-    intensity: f64,
-    /// Zero tail appended after the record (s).
-    #[arg(long, default_value_t = 10.0)]
-    tail: f64,
-    /// Use only the first SECONDS of the record (default: all of it).
-    #[arg(long, value_name = "SECONDS")]
-    duration: Option<f64>,
-    /// Units from FMUs or in-process Rust crates.
+    study: Option<PathBuf>,
+    /// Set a parameter: `unit.parameter=value` (an FMU parameter, or excitation.intensity /
+    /// excitation.tail / excitation.duration). Repeatable; later ones win.
+    #[arg(long = "set", value_name = "UNIT.PARAMETER=VALUE")]
+    sets: Vec<String>,
+    /// Units from FMUs or in-process.
     #[arg(long, value_enum, default_value = "fmu")]
-    backend: BackendKind,
-    /// Folder holding srths_structure.fmu, srths_damper.fmu, srths_controller.fmu (default:
-    /// build/fmus under the workspace root, as written by scripts/build-fmus).
+    backend: BackendArg,
+    /// The folder `{fmu_dir}` stands for in the study's FMU paths (default: build/fmus
+    /// under the workspace root, as written by scripts/build-fmus).
     #[arg(long, env = "SRTHS_FMU_DIR", default_value = DEFAULT_FMU_DIR)]
     fmu_dir: PathBuf,
+}
+
+#[derive(Args, Clone)]
+struct Common {
+    #[command(flatten)]
+    study: StudyArgs,
+    /// Ground-motion record (two-column text or PEER .AT2), instead of the study's.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// Record format (with --record).
+    #[arg(long, value_enum)]
+    format: Option<RecordFormat>,
+    /// Unit of a text record's acceleration column (with --record; AT2 files are in g).
+    #[arg(long, value_enum)]
+    units: Option<AccelUnit>,
+    /// 0-based column of the acceleration in a text record (with --record).
+    #[arg(long)]
+    column: Option<usize>,
+    /// Intensity: scale factor on the record (same as --set excitation.intensity=X).
+    #[arg(long)]
+    intensity: Option<f64>,
+    /// Zero tail appended after the record (s; same as --set excitation.tail=X).
+    #[arg(long)]
+    tail: Option<f64>,
+    /// Use only the first SECONDS of the record (same as --set excitation.duration=X).
+    #[arg(long, value_name = "SECONDS")]
+    duration: Option<f64>,
 }
 
 #[derive(Args)]
@@ -92,12 +119,12 @@ struct RunArgs {
 struct CampaignArgs {
     #[command(flatten)]
     common: Common,
-    /// Number of Latin Hypercube samples.
-    #[arg(long, default_value_t = 200)]
-    samples: usize,
-    /// Seed of the Latin Hypercube design.
-    #[arg(long, default_value_t = 20240)]
-    seed: u64,
+    /// Number of samples (default: the study's).
+    #[arg(long)]
+    samples: Option<usize>,
+    /// Seed of the design (default: the study's).
+    #[arg(long)]
+    seed: Option<u64>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     workers: Option<usize>,
@@ -110,19 +137,35 @@ struct CampaignArgs {
 }
 
 #[derive(Args)]
+struct CheckArgs {
+    /// The study file.
+    file: PathBuf,
+    /// Set a parameter (as for `srths run`).
+    #[arg(long = "set", value_name = "UNIT.PARAMETER=VALUE")]
+    sets: Vec<String>,
+    /// Check against the FMUs or the in-process models.
+    #[arg(long, value_enum, default_value = "fmu")]
+    backend: BackendArg,
+    /// The folder `{fmu_dir}` stands for.
+    #[arg(long, env = "SRTHS_FMU_DIR", default_value = DEFAULT_FMU_DIR)]
+    fmu_dir: PathBuf,
+}
+
+#[derive(Args)]
 struct SurrogateCli {
-    /// Campaign results CSV.
+    /// Campaign results CSV (its campaign.json beside it names the inputs and QoIs).
     #[arg(long, default_value = "srths-campaign/results.csv")]
     results: PathBuf,
     /// Output folder (JSON report, Figures 8-10).
     #[arg(long, default_value = "srths-surrogate")]
     out: PathBuf,
-    /// Seed of the train/validation split, the Kriging optimiser and the surrogate samples.
-    #[arg(long, default_value_t = 2024)]
-    seed: u64,
-    /// Fraction of the successful runs used for training.
-    #[arg(long, default_value_t = 0.8)]
-    train_fraction: f64,
+    /// Seed of the train/validation split, the Kriging optimiser and the surrogate samples
+    /// (default: the study's surrogate seed).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Fraction of the successful runs used for training (default: the study's).
+    #[arg(long)]
+    train_fraction: Option<f64>,
     /// Surrogate samples per QoI for the kernel densities.
     #[arg(long, default_value_t = 1_000_000)]
     density_samples: usize,
@@ -143,76 +186,96 @@ struct SurrogateCli {
     quiet: bool,
 }
 
-fn surrogate(a: &SurrogateCli) -> Result<()> {
-    let args = srths_uq::SurrogateArgs {
-        seed: a.seed,
-        train_fraction: a.train_fraction,
-        density_samples: a.density_samples,
-        density_grid: a.density_grid,
-        sobol_samples: a.sobol_samples,
-        bootstrap: a.bootstrap,
-        figures: !a.no_figures,
-        print: !a.quiet,
-        ..srths_uq::SurrogateArgs::new(a.results.clone(), a.out.clone())
-    };
-    srths_uq::surrogate_command(&args).map_err(|e| anyhow::anyhow!(e))?;
-    Ok(())
+fn backend_kind(b: BackendArg) -> BackendKind {
+    match b {
+        BackendArg::Fmu => BackendKind::Fmu,
+        BackendArg::Rust => BackendKind::Rust,
+    }
 }
 
-struct Prepared {
-    record: Record,
-    settings: ExcitationSettings,
-    excitation: Excitation,
-    backend: Box<dyn Backend>,
+fn load_study(path: Option<&Path>, fmu_dir: &Path, sets: &[String]) -> Result<Study> {
+    let mut study = match path {
+        Some(p) => Study::read(p, fmu_dir)?,
+        None => Study::default_study(fmu_dir)?,
+    };
+    study.apply_sets(sets)?;
+    Ok(study)
 }
 
-fn prepare(c: &Common) -> Result<Prepared> {
-    let record = match &c.record {
-        Some(p) => Record::read(p, c.format, c.units, c.column)?,
-        None => Record::default_record(),
-    };
-    let settings = ExcitationSettings {
-        intensity: c.intensity,
-        tail: c.tail,
-        max_duration: c.duration,
-        ..Default::default()
-    };
-    let excitation = Excitation::new(&record, &settings)?;
-    let backend: Box<dyn Backend> = match c.backend {
-        BackendKind::Fmu => Box::new(FmuBackend::new(&c.fmu_dir)?),
-        BackendKind::Rust => Box::new(RustBackend),
-    };
-    Ok(Prepared {
-        record,
-        settings,
-        excitation,
-        backend,
-    })
+/// The study of a run or campaign with the command-line overrides applied, opened.
+fn session(c: &Common) -> Result<Session> {
+    let a = &c.study;
+    let mut study = load_study(a.study.as_deref(), &a.fmu_dir, &a.sets)?;
+    let e = &mut study.excitation;
+    if let Some(r) = &c.record {
+        e.record = RecordSource::File(r.clone());
+    }
+    if let Some(f) = c.format {
+        e.format = f;
+    }
+    if let Some(u) = c.units {
+        e.units = u;
+    }
+    if let Some(col) = c.column {
+        e.column = col;
+    }
+    let mut sets = Vec::new();
+    for (name, v) in [
+        ("intensity", c.intensity),
+        ("tail", c.tail),
+        ("duration", c.duration),
+    ] {
+        if let Some(v) = v {
+            sets.push(format!("{EXCITATION}.{name}={v}"));
+        }
+    }
+    study.apply_sets(&sets)?;
+    let s = Session::open(study, backend_kind(a.backend))?;
+    for w in &s.system.warnings {
+        eprintln!("srths: warning: {w}");
+    }
+    Ok(s)
+}
+
+fn figure_signals(system: &System) -> FigureSignals {
+    let s = &system.study;
+    FigureSignals {
+        ground: s
+            .signals
+            .iter()
+            .find(|sig| sig.port.unit == EXCITATION)
+            .map(|sig| sig.column.clone()),
+        force: s
+            .qois
+            .iter()
+            .zip(&system.qoi_units)
+            .find(|(q, u)| !q.stat.is_tracking() && u.as_str() == "N")
+            .map(|(q, _)| q.signal.clone()),
+        tracking: s
+            .qois
+            .iter()
+            .find(|q| matches!(q.stat, Stat::J1 | Stat::J2 | Stat::J3))
+            .map(|q| (q.target.clone().unwrap_or_default(), q.signal.clone())),
+    }
 }
 
 fn run(a: &RunArgs) -> Result<()> {
-    let p = prepare(&a.common)?;
+    let s = session(&a.common)?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let out = srths::run::nominal_run(p.backend.as_ref(), &p.excitation, RUN_PROBES)?;
+    let out = s.nominal_run()?;
     srths::run::write_series_csv(&a.out.join("series.csv"), &out.series)?;
-    let summary = srths::run::summary_json(&out, &p.record, &p.settings, p.backend.as_ref());
+    let summary = srths::run::summary_json(&out, &s.system, &s.record, s.backend.as_ref());
     std::fs::write(
         a.out.join("summary.json"),
         serde_json::to_string_pretty(&summary)? + "\n",
     )?;
     if a.plots {
-        srths::plots::run_figures(&out.series, &a.out)?;
+        srths::plots::run_figures(&out.series, &figure_signals(&s.system), &a.out)?;
     }
-    let m = &out.metrics;
-    println!(
-        "mean |x1| = {:.6e} m, mean |f| = {:.3} N; J1 = {:.3} ms, J2 = {:.3} %, J3 = {:.3} %",
-        m.qoi_mean_abs_x1,
-        m.qoi_mean_abs_f,
-        m.j1 * 1e3,
-        m.j2,
-        m.j3
-    );
+    for ((q, v), unit) in s.system.study.qois.iter().zip(&out.qois).zip(&s.system.qoi_units) {
+        println!("{:<24} {:<16} = {v:.6e} {unit}", q.label, q.column);
+    }
     println!(
         "{:.2} s simulated in {:.3} s wall time: {:.1}x faster than real time; output in {}",
         out.simulated_s,
@@ -224,44 +287,72 @@ fn run(a: &RunArgs) -> Result<()> {
 }
 
 fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
-    let p = prepare(&a.common)?;
-    let design = design::lhs_design(a.samples, a.seed)?;
-    let settings = serde_json::json!({
-        "samples": a.samples,
-        "seed": a.seed,
-        "design": "Latin Hypercube (srths_uq::latin_hypercube), lognormal marginals (srths_uq::campaign_inputs)",
-        "design_sha256": campaign::design_sha256(&design),
-        "inputs": design::marginals_json(),
-        "record": { "name": p.record.name, "sha256": p.record.sha256, "samples": p.record.time.len() },
-        "excitation": p.settings,
-        "backend": p.backend.describe(),
-        "versions": { "srths": env!("CARGO_PKG_VERSION") },
-        "results_columns": campaign::results_file::HEADER,
-    });
+    let mut s = session(&a.common)?;
+    let c = s.system.study.campaign.as_mut().with_context(|| {
+        format!("study {} has no [campaign] section", s.system.study.source)
+    })?;
+    if let Some(n) = a.samples {
+        if n == 0 {
+            bail!("--samples must be at least 1");
+        }
+        c.samples = n;
+    }
+    if let Some(seed) = a.seed {
+        c.seed = seed;
+    }
+    let design = campaign::design::design(c);
     let workers = a.workers.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1)
     });
     let spec = CampaignSpec {
-        settings,
+        settings: CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design)?,
+        surrogate: s.system.study.surrogate.clone(),
+        study_source: s.system.study.source.clone(),
+        system: &s.system,
+        record: &s.record,
         design,
-        accel: Arc::new(p.excitation.accel.clone()),
-        step: p.excitation.step,
         workers,
         progress: !a.quiet,
     };
-    let s = campaign::run_campaign(p.backend.as_ref(), &spec, &a.out)?;
+    let r = campaign::run_campaign(s.backend.as_ref(), &spec, &a.out)?;
     println!(
         "{} samples ({} resumed): {} ok, {} failed; {:.1} s on {} workers; results in {}",
-        s.n_samples,
-        s.resumed,
-        s.n_ok,
-        s.n_failed,
-        s.wall_time_s,
-        s.workers,
-        s.results.display()
+        r.n_samples,
+        r.resumed,
+        r.n_ok,
+        r.n_failed,
+        r.wall_time_s,
+        r.workers,
+        r.results.display()
     );
+    Ok(())
+}
+
+fn check(a: &CheckArgs) -> Result<()> {
+    let study = load_study(Some(&a.file), &a.fmu_dir, &a.sets)?;
+    let s = Session::open(study, backend_kind(a.backend))?;
+    print!("{}", s.system.table());
+    println!("\nstudy {} is valid", a.file.display());
+    Ok(())
+}
+
+fn surrogate(a: &SurrogateCli) -> Result<()> {
+    let setup = srths::campaign::surrogate::setup(&a.results)?;
+    let args = srths_uq::SurrogateArgs {
+        seed: a.seed.unwrap_or(setup.seed),
+        train_fraction: a.train_fraction.unwrap_or(setup.train_fraction),
+        density_samples: a.density_samples,
+        density_grid: a.density_grid,
+        sobol_samples: a.sobol_samples,
+        bootstrap: a.bootstrap,
+        figures: !a.no_figures,
+        print: !a.quiet,
+        reference_totals: setup.reference,
+        ..srths_uq::SurrogateArgs::new(a.results.clone(), a.out.clone(), setup.inputs, setup.qois)
+    };
+    srths_uq::surrogate_command(&args).map_err(|e| anyhow::anyhow!(e))?;
     Ok(())
 }
 
@@ -274,6 +365,9 @@ fn main() {
         Command::Run(a) => run(a),
         Command::Campaign(a) => campaign_cmd(a),
         Command::Surrogate(a) => surrogate(a),
+        Command::Study {
+            command: StudyCommand::Check(a),
+        } => check(a),
     };
     if let Err(e) = result {
         eprintln!("srths: error: {e:#}");

@@ -129,14 +129,73 @@ fn write_both(dir: &Path, t: &[f64], f: &Figure) -> Result<Vec<PathBuf>> {
     Ok(vec![png, svg])
 }
 
+/// Which recorded signals the run figures show (columns of the series); a figure whose signal
+/// the study does not record is left out.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FigureSignals {
+    /// Fig. 4: the ground acceleration (m/s^2).
+    pub ground: Option<String>,
+    /// Fig. 5: the damper force (N).
+    pub force: Option<String>,
+    /// Fig. 7: the tracking pair (target, measured), displacements (m).
+    pub tracking: Option<(String, String)>,
+}
+
+impl FigureSignals {
+    /// The paper's columns (tests).
+    pub fn paper() -> FigureSignals {
+        FigureSignals {
+            ground: Some("a_g_m_s2".into()),
+            force: Some("f_N".into()),
+            tracking: Some(("x1_m".into(), "x_m_m".into())),
+        }
+    }
+}
+
 /// Draws Figures 4, 5 and 7 of the paper into `dir`; returns the files written. Figure 7 shows
-/// the whole run and a zoom on the 2 s around the peak of x1.
-pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
+/// the whole run and a zoom on the 2 s around the peak of the target.
+pub fn run_figures(series: &Series, which: &FigureSignals, dir: &Path) -> Result<Vec<PathBuf>> {
     srths_uq::plots::ensure_font().map_err(|e| anyhow!(e))?;
     let t = &series.time;
     let end = *t.last().context("empty series")?;
-    let x1 = series.column(crate::wiring::TARGET)?;
-    let xm = series.column(crate::wiring::MEASURED)?;
+    let mut figures = Vec::new();
+    if let Some(g) = &which.ground {
+        figures.push(Figure {
+            file_stem: "fig4_ground_motion",
+            title: "Fig. 4: ground acceleration",
+            y_label: "a_g (m/s^2)",
+            scale: 1.0,
+            curves: vec![Curve {
+                label: "a_g",
+                y: series.column(g)?,
+                color: BLUE,
+            }],
+            window: (0.0, end),
+        });
+    }
+    if let Some(f) = &which.force {
+        figures.push(Figure {
+            file_stem: "fig5_damper_force",
+            title: "Fig. 5: MR damper force",
+            y_label: "f (N)",
+            scale: 1.0,
+            curves: vec![Curve {
+                label: f,
+                y: series.column(f)?,
+                color: RED,
+            }],
+            window: (0.0, end),
+        });
+    }
+    let Some((target, measured)) = &which.tracking else {
+        let mut files = Vec::new();
+        for f in &figures {
+            files.extend(write_both(dir, t, f)?);
+        }
+        return Ok(files);
+    };
+    let x1 = series.column(target)?;
+    let xm = series.column(measured)?;
     let k_peak = x1
         .iter()
         .enumerate()
@@ -150,43 +209,19 @@ pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
         scale: 1e3,
         curves: vec![
             Curve {
-                label: "target x1",
+                label: target,
                 y: x1,
                 color: BLACK,
             },
             Curve {
-                label: "measured x_m",
+                label: measured,
                 y: xm,
                 color: RED,
             },
         ],
         window,
     };
-    let figures = [
-        Figure {
-            file_stem: "fig4_ground_motion",
-            title: "Fig. 4: ground acceleration",
-            y_label: "a_g (m/s^2)",
-            scale: 1.0,
-            curves: vec![Curve {
-                label: "a_g",
-                y: series.column("a_g_m_s2")?,
-                color: BLUE,
-            }],
-            window: (0.0, end),
-        },
-        Figure {
-            file_stem: "fig5_damper_force",
-            title: "Fig. 5: MR damper force",
-            y_label: "f (N)",
-            scale: 1.0,
-            curves: vec![Curve {
-                label: "f",
-                y: series.column(crate::wiring::FORCE)?,
-                color: RED,
-            }],
-            window: (0.0, end),
-        },
+    figures.extend([
         tracking(
             "fig7_tracking",
             "Fig. 7: tracking, target x1 vs measured x_m",
@@ -197,7 +232,7 @@ pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
             "Fig. 7 (zoom on the peak): target x1 vs measured x_m",
             zoom,
         ),
-    ];
+    ]);
     let mut files = Vec::new();
     for f in &figures {
         files.extend(write_both(dir, t, f)?);
@@ -208,7 +243,6 @@ pub fn run_figures(series: &Series, dir: &Path) -> Result<Vec<PathBuf>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wiring::{FORCE, MEASURED, TARGET};
 
     #[test]
     fn figures_are_written_as_png_and_svg() {
@@ -220,12 +254,12 @@ mod tests {
                 .collect()
         };
         let series = Series {
-            names: vec!["a_g_m_s2", TARGET, MEASURED, FORCE],
+            names: ["a_g_m_s2", "x1_m", "x_m_m", "f_N"].map(String::from).to_vec(),
             columns: vec![wave(0.0), wave(0.1), wave(0.2), wave(0.3)],
             time,
         };
         let dir = tempfile::tempdir().unwrap();
-        let files = run_figures(&series, dir.path()).unwrap();
+        let files = run_figures(&series, &FigureSignals::paper(), dir.path()).unwrap();
         assert_eq!(files.len(), 8);
         for f in &files {
             let bytes = std::fs::read(f).unwrap();

@@ -1,58 +1,115 @@
-//! Quantities of interest and tracking metrics of one hybrid run, from its recorded series.
+//! Quantities of interest of one hybrid run, from its recorded series, as the study defines
+//! them: mean |s|, peak |s| and RMS of a signal, and the tracking metrics J1 to J3 of a
+//! (target, measured) pair (MODEL.md sections 4 and 5), over the whole run or the record only.
 
 use crate::coupling::Series;
-use crate::wiring::{FORCE, MEASURED, TARGET};
-use anyhow::{Result, bail};
+use crate::study::{QoiSpec, Stat, Window};
+use anyhow::{Result, anyhow, bail};
 use fmu_controller::TrackingMetrics;
 
-/// QoIs (MODEL.md section 4) and tracking metrics (section 5) of a run.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct RunMetrics {
-    /// Mean over the recorded samples of |x1(t)| (m).
-    pub qoi_mean_abs_x1: f64,
-    /// Mean over the recorded samples of |f(t)|, the force the damper generates (N).
-    pub qoi_mean_abs_f: f64,
-    /// J1: the delay of the measured actuator displacement behind the target (s; the benchmark
-    /// quotes it in ms).
-    pub j1: f64,
-    /// J2: normalised RMS tracking error (%).
-    pub j2: f64,
-    /// J3: normalised peak tracking error (%).
-    pub j3: f64,
-    /// Peak |x1| (m).
-    pub peak_abs_x1: f64,
-    /// Peak |f| (N).
-    pub peak_abs_f: f64,
-}
-
-fn mean_abs(v: &[f64]) -> f64 {
+/// Mean of |v| (unit of v).
+pub fn mean_abs(v: &[f64]) -> f64 {
     v.iter().map(|x| x.abs()).sum::<f64>() / v.len() as f64
 }
 
-fn peak_abs(v: &[f64]) -> f64 {
+/// Peak of |v| (unit of v).
+pub fn peak_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
-impl RunMetrics {
-    /// Computes the metrics from a series holding the target, measured and force columns;
-    /// `step` is the sampling step (s), used to express J1 in seconds.
-    pub fn from_series(series: &Series, step: f64) -> Result<RunMetrics> {
-        let x1 = series.column(TARGET)?;
-        let xm = series.column(MEASURED)?;
-        let f = series.column(FORCE)?;
-        if x1.is_empty() {
-            bail!("the run recorded no samples");
+/// Root mean square of v (unit of v).
+pub fn rms(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// The QoIs of a run, in `qois` order. `step` is the sampling step (s, for J1 in seconds);
+/// `record_samples` the number of leading samples that lie within the record (t <= its end),
+/// the [`Window::Record`] window.
+pub fn evaluate(
+    qois: &[QoiSpec],
+    series: &Series,
+    step: f64,
+    record_samples: usize,
+) -> Result<Vec<f64>> {
+    if series.time.is_empty() {
+        bail!("the run recorded no samples");
+    }
+    fn window(w: Window, v: &[f64], record_samples: usize) -> &[f64] {
+        match w {
+            Window::Run => v,
+            Window::Record => &v[..record_samples.clamp(1, v.len())],
         }
-        let t = TrackingMetrics::compute(xm, x1, step)
-            .map_err(|e| anyhow::anyhow!("tracking metrics: {e}"))?;
-        Ok(RunMetrics {
-            qoi_mean_abs_x1: mean_abs(x1),
-            qoi_mean_abs_f: mean_abs(f),
-            j1: t.j1_delay_ms * 1e-3,
-            j2: t.j2_rms_error_percent,
-            j3: t.j3_peak_error_percent,
-            peak_abs_x1: peak_abs(x1),
-            peak_abs_f: peak_abs(f),
-        })
+    }
+    // The three tracking metrics of one pair are computed together, once.
+    let mut tracking: Vec<((&str, &str, Window), TrackingMetrics)> = Vec::new();
+    let mut out = Vec::with_capacity(qois.len());
+    for q in qois {
+        let s = window(q.window, series.column(&q.signal)?, record_samples);
+        let value = match q.stat {
+            Stat::MeanAbs => mean_abs(s),
+            Stat::PeakAbs => peak_abs(s),
+            Stat::Rms => rms(s),
+            Stat::J1 | Stat::J2 | Stat::J3 => {
+                let target = q.target.as_deref().expect("checked by the study");
+                let key = (q.signal.as_str(), target, q.window);
+                let t = match tracking.iter().find(|(k, _)| *k == key) {
+                    Some((_, t)) => *t,
+                    None => {
+                        let tg = window(q.window, series.column(target)?, record_samples);
+                        let t = TrackingMetrics::compute(s, tg, step)
+                            .map_err(|e| anyhow!("{}: tracking metrics: {e}", q.column))?;
+                        tracking.push((key, t));
+                        t
+                    }
+                };
+                match q.stat {
+                    Stat::J1 => t.j1_delay_ms * 1e-3,
+                    Stat::J2 => t.j2_rms_error_percent,
+                    _ => t.j3_peak_error_percent,
+                }
+            }
+        };
+        out.push(value);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::Loc;
+
+    fn q(column: &str, stat: Stat, signal: &str, target: Option<&str>, window: Window) -> QoiSpec {
+        QoiSpec {
+            column: column.into(),
+            stat,
+            signal: signal.into(),
+            target: target.map(String::from),
+            window,
+            label: column.into(),
+            at: Loc::cli("test"),
+        }
+    }
+
+    #[test]
+    fn statistics_and_windows() {
+        let s = Series {
+            names: vec!["a".into(), "b".into()],
+            time: vec![0.0, 1.0, 2.0, 3.0],
+            columns: vec![vec![3.0, -4.0, 0.0, 10.0], vec![3.0, -4.0, 0.0, 10.0]],
+        };
+        let qs = [
+            q("m", Stat::MeanAbs, "a", None, Window::Run),
+            q("p", Stat::PeakAbs, "a", None, Window::Record),
+            q("r", Stat::Rms, "a", None, Window::Record),
+            q("j2", Stat::J2, "b", Some("a"), Window::Run),
+        ];
+        let v = evaluate(&qs, &s, 1.0, 3).unwrap();
+        assert_eq!(v[0], 17.0 / 4.0);
+        assert_eq!(v[1], 4.0);
+        assert_eq!(v[2], (25.0f64 / 3.0).sqrt());
+        assert_eq!(v[3], 0.0);
+        let e = evaluate(&[q("x", Stat::Rms, "nope", None, Window::Run)], &s, 1.0, 3).unwrap_err();
+        assert!(e.to_string().contains("nope"), "{e}");
     }
 }

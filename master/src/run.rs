@@ -1,25 +1,34 @@
-//! `srths run`: one deterministic hybrid run at nominal parameters, its time series (CSV) and
-//! its summary (JSON).
+//! `srths run`: one deterministic hybrid run of a study at its nominal parameters, its time
+//! series (CSV) and its summary (JSON).
 
 use crate::backend::Backend;
 use crate::coupling::Series;
-use crate::excitation::{Excitation, ExcitationSettings};
+use crate::excitation::Excitation;
 use crate::hybrid::run_hybrid;
-use crate::qoi::RunMetrics;
 use crate::record::Record;
-use crate::wiring::{NOMINAL_INPUTS, Probe, parameter_values};
+use crate::study::{ExcitationSpec, RecordSource, Signal};
+use crate::system::System;
 use anyhow::{Context, Result};
 use std::io::Write;
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
+/// Reads the record an excitation names.
+pub fn load_record(spec: &ExcitationSpec) -> Result<Record> {
+    match &spec.record {
+        RecordSource::BuiltIn => Ok(Record::default_record()),
+        RecordSource::File(p) => Record::read(p, spec.format, spec.units, spec.column)
+            .with_context(|| format!("{}: record", spec.at)),
+    }
+}
+
 /// A finished run.
 pub struct RunOutput {
     /// The recorded signals.
     pub series: Series,
-    /// QoIs and tracking metrics.
-    pub metrics: RunMetrics,
+    /// The study's QoIs, in study order (units in [`System::qoi_units`]).
+    pub qois: Vec<f64>,
     /// Wall time of the coupled loop, unit instantiation included (s).
     pub wall_time_s: f64,
     /// Simulated time (s).
@@ -33,34 +42,42 @@ impl RunOutput {
     }
 }
 
-/// Runs the hybrid loop once at nominal inputs, recording `probes` (which must include the
-/// target, measured and force signals of [`crate::wiring::CAMPAIGN_PROBES`]).
+/// Runs the hybrid loop once at the study's parameters, recording `signals` (which must hold
+/// every signal the QoIs use).
 pub fn nominal_run(
+    system: &System,
     backend: &dyn Backend,
-    excitation: &Excitation,
-    probes: &[Probe],
+    record: &Record,
+    signals: &[Signal],
 ) -> Result<RunOutput> {
+    let excitation = Excitation::new(record, &system.excitation_for(None))?;
     let accel = Arc::new(excitation.accel.clone());
     let mut factory = backend.factory()?;
     let start = Instant::now();
     let series = run_hybrid(
         factory.as_mut(),
-        &parameter_values(&NOMINAL_INPUTS),
+        &system.parameters,
         &accel,
         excitation.step,
-        probes,
+        &system.study.connections,
+        signals,
     )?;
     let wall_time_s = start.elapsed().as_secs_f64();
-    let metrics = RunMetrics::from_series(&series, excitation.step)?;
+    let qois = crate::qoi::evaluate(
+        &system.study.qois,
+        &series,
+        excitation.step,
+        excitation.record_samples(),
+    )?;
     Ok(RunOutput {
         series,
-        metrics,
+        qois,
         wall_time_s,
         simulated_s: excitation.duration(),
     })
 }
 
-/// Writes the series as CSV: `t_s` then one column per probe, values in shortest round-trip
+/// Writes the series as CSV: `t_s` then one column per signal, values in shortest round-trip
 /// form.
 pub fn write_series_csv(path: &Path, series: &Series) -> Result<()> {
     let file =
@@ -82,41 +99,46 @@ pub fn write_series_csv(path: &Path, series: &Series) -> Result<()> {
     Ok(())
 }
 
-/// The JSON summary of a run.
+/// The JSON summary of a run: the QoIs (with units), the peak |s| of every recorded signal,
+/// timing, the record, the excitation, the nominal value of each campaign input, the back end.
 pub fn summary_json(
     out: &RunOutput,
+    system: &System,
     record: &Record,
-    settings: &ExcitationSettings,
     backend: &dyn Backend,
 ) -> serde_json::Value {
-    let peak = |name: &str| {
-        out.series
-            .column(name)
-            .map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())))
-            .ok()
-    };
+    let s = &system.study;
+    let qoi: serde_json::Map<String, serde_json::Value> = s
+        .qois
+        .iter()
+        .zip(&out.qois)
+        .map(|(q, v)| (q.column.clone(), serde_json::json!(v)))
+        .collect();
+    let qoi_info: Vec<serde_json::Value> = s
+        .qois
+        .iter()
+        .zip(&system.qoi_units)
+        .map(|(q, unit)| {
+            serde_json::json!({
+                "column": q.column, "stat": q.stat, "signal": q.signal, "target": q.target,
+                "window": q.window, "unit": unit, "label": q.label,
+            })
+        })
+        .collect();
+    let peaks: serde_json::Map<String, serde_json::Value> = out
+        .series
+        .names
+        .iter()
+        .zip(&out.series.columns)
+        .map(|(n, c)| (format!("abs_{n}"), serde_json::json!(crate::qoi::peak_abs(c))))
+        .collect();
+    let excitation = system.excitation_for(None);
     serde_json::json!({
         "srths_version": env!("CARGO_PKG_VERSION"),
-        "qoi": {
-            "mean_abs_x1_m": out.metrics.qoi_mean_abs_x1,
-            "mean_abs_f_N": out.metrics.qoi_mean_abs_f,
-        },
-        "tracking": {
-            "J1_delay_s": out.metrics.j1,
-            "J1_delay_ms": out.metrics.j1 * 1e3,
-            "J2_rms_error_percent": out.metrics.j2,
-            "J3_peak_error_percent": out.metrics.j3,
-        },
-        "peaks": {
-            "abs_a_g_m_s2": peak("a_g_m_s2"),
-            "abs_x1_m": out.metrics.peak_abs_x1,
-            "abs_x2_m": peak("x2_m"),
-            "abs_x3_m": peak("x3_m"),
-            "abs_x_m_m": peak("x_m_m"),
-            "abs_u_m": peak("u_m"),
-            "abs_f_N": out.metrics.peak_abs_f,
-            "abs_f_measured_N": peak("f_measured_N"),
-        },
+        "study": { "source": s.source, "title": s.title },
+        "qoi": qoi,
+        "qoi_info": qoi_info,
+        "peaks": peaks,
         "timing": {
             "simulated_s": out.simulated_s,
             "wall_time_s": out.wall_time_s,
@@ -129,11 +151,11 @@ pub fn summary_json(
             "samples": record.time.len(),
             "pga_m_s2": record.pga(),
         },
-        "excitation": settings,
-        "inputs": crate::wiring::CAMPAIGN_PARAMETERS
+        "excitation": excitation,
+        "inputs": system
+            .inputs
             .iter()
-            .zip(NOMINAL_INPUTS)
-            .map(|(p, v)| (p.column.to_string(), serde_json::json!(v)))
+            .map(|i| (i.spec.column.clone(), serde_json::json!(i.nominal)))
             .collect::<serde_json::Map<_, _>>(),
         "backend": backend.describe(),
     })

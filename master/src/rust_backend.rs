@@ -1,227 +1,242 @@
-//! The in-process back end: the same physics as the FMUs, through the plain Rust crates
-//! (`fmu_structure`, `fmu_damper`, `fmu_controller`) with the FMUs' variable names. It serves
+//! The in-process back end: the same models as the FMUs, driven through the FMI layer's own
+//! `srths_fmi::Instance<M>` (the state machine, range checks, `calculate` and `do_step` of the
+//! FMU, without the C ABI). One generic adapter serves every model; a unit's model is the one
+//! whose model identifier is its FMU file's stem (`srths_damper.fmu` -> `srths_damper`), and its
+//! variables come from the model description generated from the model's own table. It serves
 //! the FMU-versus-in-process equality test and the FMI-overhead benchmark.
 
 use crate::backend::{Backend, UnitFactory};
-use crate::substructure::{Substructure, VarHandle, resolve};
-use crate::wiring::{CONTROLLER, DAMPER, ParameterValue, STRUCTURE};
+use crate::fmu_backend::Grouped;
+use crate::importer::{Causality, ModelDescription, VariableType};
+use crate::study::UnitSpec;
+use crate::substructure::{Substructure, VarHandle};
+use crate::system::Assignment;
 use anyhow::{Result, anyhow, bail};
-use fmu_controller::{Controller, ControllerParams};
-use fmu_damper::{Damper, DamperParams};
-use fmu_structure::{Structure, StructureParams};
+use srths_fmi::{FmiError, Instance, Model};
+use std::sync::Arc;
 
-const STRUCTURE_INPUTS: &[&str] = &["a_g", "f"];
-const STRUCTURE_OUTPUTS: &[&str] = &[
-    "x[1]", "x[2]", "x[3]", "v[1]", "v[2]", "v[3]", "a[1]", "a[2]", "a[3]",
-];
-const DAMPER_INPUTS: &[&str] = &["u"];
-const DAMPER_OUTPUTS: &[&str] = &["x_m", "v_m", "f", "f_measured", "voltage", "w"];
-const CONTROLLER_INPUTS: &[&str] = &["x_ref", "x_meas"];
-const CONTROLLER_OUTPUTS: &[&str] = &["u", "r_hat", "x_hat"];
-
-/// The frame, inputs a_g (m/s^2) and f (N).
-struct StructureUnit {
-    model: Structure,
-    inputs: [f64; 2],
+/// A model that can run in-process: its identifier, description and constructor.
+#[derive(Clone, Copy)]
+struct Entry {
+    id: &'static str,
+    description: fn() -> String,
+    make: fn(&str, &str, Arc<ModelDescription>, &Grouped) -> Result<Box<dyn Substructure>>,
 }
 
-impl Substructure for StructureUnit {
-    fn name(&self) -> &str {
-        STRUCTURE
+fn entry<M: Model>() -> Entry {
+    Entry {
+        id: M::INFO.model_identifier,
+        description: srths_fmi::model_description::<M>,
+        make: InProcessUnit::<M>::boxed,
     }
-    fn input(&self, var: &str) -> Result<VarHandle> {
-        resolve(STRUCTURE, "input", STRUCTURE_INPUTS, var)
-    }
-    fn output(&self, var: &str) -> Result<VarHandle> {
-        resolve(STRUCTURE, "output", STRUCTURE_OUTPUTS, var)
-    }
-    fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
-        for (h, v) in handles.iter().zip(values) {
-            self.inputs[h.0 as usize] = *v;
+}
+
+/// The models srths builds as FMUs, available in-process.
+fn models() -> [Entry; 3] {
+    [
+        entry::<fmu_structure::fmu::StructureFmu>(),
+        entry::<fmu_damper::fmu::DamperFmu>(),
+        entry::<fmu_controller::fmu::ControllerFmu>(),
+    ]
+}
+
+/// One `Instance<M>` as a coupled unit.
+struct InProcessUnit<M: Model> {
+    name: String,
+    md: Arc<ModelDescription>,
+    instance: Instance<M>,
+}
+
+impl<M: Model> InProcessUnit<M> {
+    fn err(&mut self, e: FmiError) -> anyhow::Error {
+        let log: Vec<String> = self
+            .instance
+            .take_log()
+            .into_iter()
+            .map(|r| r.message)
+            .filter(|m| *m != e.message)
+            .collect();
+        if log.is_empty() {
+            anyhow!("unit {}: {}", self.name, e.message)
+        } else {
+            anyhow!("unit {}: {} ({})", self.name, e.message, log.join("; "))
         }
-        Ok(())
     }
-    fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()> {
-        let x = self.model.displacements();
-        let v = self.model.velocities();
-        let a = self.model.accelerations(self.inputs[0], self.inputs[1]);
-        for (h, out) in handles.iter().zip(values) {
-            let i = h.0 as usize;
-            *out = [x, v, a][i / 3][i % 3];
-        }
-        Ok(())
-    }
-    fn step(&mut self, _t: f64, h: f64) -> Result<()> {
-        self.model
-            .checked_step(self.inputs[0], self.inputs[1], h)
-            .map_err(|e| anyhow!("{e}"))
-    }
-}
 
-/// Actuator + MR damper + load cell, input u (m).
-struct DamperUnit {
-    model: Damper,
-    u: f64,
-}
-
-impl Substructure for DamperUnit {
-    fn name(&self) -> &str {
-        DAMPER
-    }
-    fn input(&self, var: &str) -> Result<VarHandle> {
-        resolve(DAMPER, "input", DAMPER_INPUTS, var)
-    }
-    fn output(&self, var: &str) -> Result<VarHandle> {
-        resolve(DAMPER, "output", DAMPER_OUTPUTS, var)
-    }
-    fn set_inputs(&mut self, _: &[VarHandle], values: &[f64]) -> Result<()> {
-        self.u = values[0];
-        Ok(())
-    }
-    fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()> {
-        let d = &self.model;
-        for (h, out) in handles.iter().zip(values) {
-            *out = match h.0 {
-                0 => d.displacement(),
-                1 => d.velocity(),
-                2 => d.force(),
-                3 => d.measured_force(),
-                4 => d.voltage(),
-                _ => d.dahl_state(),
-            };
-        }
-        Ok(())
-    }
-    fn step(&mut self, _t: f64, h: f64) -> Result<()> {
-        self.model.step(self.u, h).map_err(|e| anyhow!("{e}"))
-    }
-}
-
-/// The MPC tracking controller, inputs x_ref (m) and x_meas (m).
-struct ControllerUnit {
-    model: Controller,
-    inputs: [f64; 2],
-}
-
-impl Substructure for ControllerUnit {
-    fn name(&self) -> &str {
-        CONTROLLER
-    }
-    fn input(&self, var: &str) -> Result<VarHandle> {
-        resolve(CONTROLLER, "input", CONTROLLER_INPUTS, var)
-    }
-    fn output(&self, var: &str) -> Result<VarHandle> {
-        resolve(CONTROLLER, "output", CONTROLLER_OUTPUTS, var)
-    }
-    fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
-        for (h, v) in handles.iter().zip(values) {
-            self.inputs[h.0 as usize] = *v;
-        }
-        Ok(())
-    }
-    fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()> {
-        let c = &self.model;
-        for (h, out) in handles.iter().zip(values) {
-            *out = match h.0 {
-                0 => c.command(),
-                1 => c.extrapolated_reference(),
-                _ => c.estimated_displacement(),
-            };
-        }
-        Ok(())
-    }
-    fn step(&mut self, _t: f64, h: f64) -> Result<()> {
-        self.model
-            .step(self.inputs[0], self.inputs[1], h)
-            .map_err(|e| anyhow!("{e}"))
-    }
-}
-
-fn set_structure(p: &mut StructureParams, var: &str, v: f64) -> Result<()> {
-    match var {
-        "L_b" => p.l_b = v,
-        "L_c" => p.l_c = v,
-        "m" => p.m = v,
-        "zeta" => p.zeta = v,
-        "E" => p.e = v,
-        "I_c" => p.i_c = v,
-        "I_b" => p.i_b = v,
-        _ => bail!("unit {STRUCTURE} has no real parameter {var:?}"),
-    }
-    Ok(())
-}
-
-fn set_damper(p: &mut DamperParams, var: &str, v: f64) -> Result<()> {
-    match var {
-        "k_xa" => p.k_xa = v,
-        "k_xb" => p.k_xb = v,
-        "k_wa" => p.k_wa = v,
-        "k_wb" => p.k_wb = v,
-        "rho" => p.rho = v,
-        "V_min" => p.v_min = v,
-        "V_max" => p.v_max = v,
-        "sigma_f" => p.sigma_f = v,
-        "actuator.b0" => p.actuator.b0 = v,
-        "actuator.a1" => p.actuator.a1 = v,
-        "actuator.a0" => p.actuator.a0 = v,
-        _ => bail!("unit {DAMPER} has no real parameter {var:?}"),
-    }
-    Ok(())
-}
-
-/// Builds the three units from the crates' nominal parameters with the given overrides.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RustFactory;
-
-impl UnitFactory for RustFactory {
-    fn build(&mut self, params: &[ParameterValue]) -> Result<Vec<Box<dyn Substructure>>> {
-        let mut sp = StructureParams::NOMINAL;
-        let mut dp = DamperParams::NOMINAL;
-        let cp = ControllerParams::NOMINAL;
-        for p in params {
-            match p.port.unit {
-                STRUCTURE => set_structure(&mut sp, p.port.var, p.value)?,
-                DAMPER => set_damper(&mut dp, p.port.var, p.value)?,
-                other => bail!("no parameter {:?} on unit {other}", p.port.var),
+    fn boxed(
+        name: &str,
+        instance_name: &str,
+        md: Arc<ModelDescription>,
+        g: &Grouped,
+    ) -> Result<Box<dyn Substructure>> {
+        let instance = Instance::<M>::new(instance_name, &md.guid, true, false)
+            .map_err(|e| anyhow!("unit {name}: {e}"))?;
+        let mut u = InProcessUnit {
+            name: name.to_string(),
+            md,
+            instance,
+        };
+        let r = (|| -> Result<(), FmiError> {
+            u.instance.setup_experiment(0.0, None)?;
+            if !g.real.0.is_empty() {
+                u.instance.set_real(&g.real.0, &g.real.1)?;
             }
+            if !g.integer.0.is_empty() {
+                u.instance.set_integer(&g.integer.0, &g.integer.1)?;
+            }
+            if !g.boolean.0.is_empty() {
+                u.instance.set_boolean(&g.boolean.0, &g.boolean.1)?;
+            }
+            if !g.string.0.is_empty() {
+                let s: Vec<&str> = g.string.1.iter().map(String::as_str).collect();
+                u.instance.set_string(&g.string.0, &s)?;
+            }
+            u.instance.enter_initialization_mode()?;
+            u.instance.exit_initialization_mode()
+        })();
+        match r {
+            Ok(()) => Ok(Box::new(u)),
+            Err(e) => Err(u.err(e)),
         }
-        let structure = Structure::new(&sp).map_err(|e| anyhow!("{STRUCTURE}: {e}"))?;
-        let damper = Damper::new(&dp).map_err(|e| anyhow!("{DAMPER}: {e}"))?;
-        let controller = Controller::new(&cp).map_err(|e| anyhow!("{CONTROLLER}: {e}"))?;
-        Ok(vec![
-            Box::new(StructureUnit {
-                model: structure,
-                inputs: [0.0; 2],
-            }),
-            Box::new(DamperUnit {
-                model: damper,
-                u: 0.0,
-            }),
-            Box::new(ControllerUnit {
-                model: controller,
-                inputs: [0.0; 2],
-            }),
-        ])
+    }
+
+    fn real(&self, var: &str, causality: &[Causality]) -> Result<VarHandle> {
+        let v = self
+            .md
+            .variable(var)
+            .map_err(|e| anyhow!("unit {}: {e}", self.name))?;
+        if !matches!(v.variable_type, VariableType::Real { .. }) || !causality.contains(&v.causality) {
+            bail!(
+                "unit {}: variable {var:?} is not a Real of causality {causality:?}",
+                self.name
+            );
+        }
+        Ok(VarHandle(v.value_reference))
     }
 }
 
-/// The in-process back end.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RustBackend;
+impl<M: Model> Substructure for InProcessUnit<M> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn input(&self, var: &str) -> Result<VarHandle> {
+        self.real(var, &[Causality::Input])
+    }
+    fn output(&self, var: &str) -> Result<VarHandle> {
+        self.real(var, &[Causality::Output, Causality::CalculatedParameter])
+    }
+    fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
+        match self.instance.set_real(VarHandle::as_u32s(handles), values) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.err(e)),
+        }
+    }
+    fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()> {
+        match self.instance.get_real(VarHandle::as_u32s(handles), values) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.err(e)),
+        }
+    }
+    fn step(&mut self, t: f64, h: f64) -> Result<()> {
+        match self.instance.do_step(t, h) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.err(e)),
+        }
+    }
+}
+
+/// One resolved in-process unit.
+#[derive(Clone)]
+struct Resolved {
+    name: String,
+    md: Arc<ModelDescription>,
+    entry: Entry,
+}
+
+/// Builds the units in-process.
+struct InProcessFactory {
+    units: Vec<Resolved>,
+    runs: u64,
+}
+
+impl UnitFactory for InProcessFactory {
+    fn build(&mut self, params: &[Assignment]) -> Result<Vec<Box<dyn Substructure>>> {
+        self.runs += 1;
+        self.units
+            .iter()
+            .enumerate()
+            .map(|(i, u)| {
+                // Instances are named `<unit>-<run>`, as the FMU back end names them.
+                (u.entry.make)(
+                    &u.name,
+                    &format!("{}-{}", u.name, self.runs),
+                    Arc::clone(&u.md),
+                    &Grouped::of(i, params),
+                )
+            })
+            .collect()
+    }
+}
+
+/// The in-process back end over the units of a study.
+pub struct RustBackend {
+    units: Vec<Resolved>,
+}
+
+impl RustBackend {
+    /// Finds each unit's model among the in-process models, by the FMU file's stem.
+    pub fn new(units: &[UnitSpec]) -> Result<RustBackend> {
+        let all = models();
+        let units = units
+            .iter()
+            .map(|u| {
+                let stem = u.fmu.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                let Some(entry) = all.iter().find(|e| e.id == stem) else {
+                    let ids: Vec<&str> = all.iter().map(|e| e.id).collect();
+                    bail!(
+                        "{}: unit {} has no in-process model {stem:?} (the in-process back end has {ids:?}; use --backend fmu)",
+                        u.at,
+                        u.name
+                    );
+                };
+                let xml = (entry.description)();
+                let md = ModelDescription::parse(&xml, &format!("in-process {}", entry.id))?;
+                Ok(Resolved {
+                    name: u.name.clone(),
+                    md: Arc::new(md),
+                    entry: *entry,
+                })
+            })
+            .collect::<Result<_>>()?;
+        Ok(RustBackend { units })
+    }
+}
 
 impl Backend for RustBackend {
     fn describe(&self) -> serde_json::Value {
+        let models: serde_json::Map<String, serde_json::Value> = self
+            .units
+            .iter()
+            .map(|u| {
+                (
+                    u.name.clone(),
+                    serde_json::json!({ "model": u.entry.id, "guid": u.md.guid }),
+                )
+            })
+            .collect();
         serde_json::json!({
             "kind": "rust",
-            "crates": {
-                "fmu-structure": env!("CARGO_PKG_VERSION"),
-                "fmu-damper": env!("CARGO_PKG_VERSION"),
-                "fmu-controller": env!("CARGO_PKG_VERSION"),
-            },
-            "damper_noise_seed": DamperParams::NOMINAL.noise_seed,
+            "srths": env!("CARGO_PKG_VERSION"),
+            "models": models,
         })
     }
+    fn model_description(&self, unit: &str) -> Option<&ModelDescription> {
+        self.units.iter().find(|u| u.name == unit).map(|u| u.md.as_ref())
+    }
     fn factory(&self) -> Result<Box<dyn UnitFactory>> {
-        Ok(Box::new(RustFactory))
+        Ok(Box::new(InProcessFactory {
+            units: self.units.clone(),
+            runs: 0,
+        }))
     }
 }

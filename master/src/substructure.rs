@@ -1,18 +1,19 @@
 //! The interface the coupling engine drives: a unit with named real inputs and outputs that
 //! advances by fixed communication steps. Back ends: FMU instances ([`crate::fmu_backend`]),
-//! the plain Rust crates ([`crate::rust_backend`]) and the ground-motion source
+//! the models in-process ([`crate::rust_backend`]) and the ground-motion source
 //! ([`GroundMotionUnit`]).
 
-use crate::excitation::Excitation;
+use crate::study::EXCITATION;
 use anyhow::{Result, bail};
+use std::sync::Arc;
 
-/// A resolved variable of a unit (for FMUs: its value reference).
+/// A resolved variable of a unit (its value reference).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(transparent)]
 pub struct VarHandle(pub u32);
 
 impl VarHandle {
-    /// The handles as plain `u32`s (for FMUs: the value-reference array), without a copy.
+    /// The handles as plain `u32`s (the value-reference array), without a copy.
     pub fn as_u32s(handles: &[VarHandle]) -> &[u32] {
         // SAFETY: VarHandle is repr(transparent) over u32, so the slices have the same layout.
         unsafe { std::slice::from_raw_parts(handles.as_ptr().cast::<u32>(), handles.len()) }
@@ -21,7 +22,7 @@ impl VarHandle {
 
 /// A coupled unit. Values are SI as declared by the unit's variables.
 pub trait Substructure: Send {
-    /// The unit's name in the wiring table.
+    /// The unit's name in the study.
     fn name(&self) -> &str;
     /// Resolves an input variable by name.
     fn input(&self, var: &str) -> Result<VarHandle>;
@@ -44,37 +45,29 @@ pub fn resolve(unit: &str, kind: &str, names: &[&str], var: &str) -> Result<VarH
     }
 }
 
-/// The ground motion as a unit without inputs: output `a_g` (m/s^2) is the excitation sample
-/// at the current step.
+/// The ground motion as a unit without inputs, called [`EXCITATION`]: output `a_g` (m/s^2) is
+/// the excitation sample at the current step.
 pub struct GroundMotionUnit {
-    accel: std::sync::Arc<Vec<f64>>,
+    accel: Arc<Vec<f64>>,
     k: usize,
 }
 
-/// Name of the ground-motion unit in the wiring table.
-pub const GROUND: &str = "ground";
-
 impl GroundMotionUnit {
-    /// A source that plays `excitation` from step 0.
-    pub fn new(excitation: &Excitation) -> Self {
-        Self::shared(std::sync::Arc::new(excitation.accel.clone()))
-    }
-
-    /// A source over samples shared between runs (campaign workers).
-    pub fn shared(accel: std::sync::Arc<Vec<f64>>) -> Self {
+    /// A source that plays `accel` (samples at the communication step) from step 0.
+    pub fn new(accel: Arc<Vec<f64>>) -> Self {
         GroundMotionUnit { accel, k: 0 }
     }
 }
 
 impl Substructure for GroundMotionUnit {
     fn name(&self) -> &str {
-        GROUND
+        EXCITATION
     }
     fn input(&self, var: &str) -> Result<VarHandle> {
-        resolve(GROUND, "input", &[], var)
+        resolve(EXCITATION, "input", &[], var)
     }
     fn output(&self, var: &str) -> Result<VarHandle> {
-        resolve(GROUND, "output", &["a_g"], var)
+        resolve(EXCITATION, "output", &["a_g"], var)
     }
     fn set_inputs(&mut self, _: &[VarHandle], _: &[f64]) -> Result<()> {
         Ok(())

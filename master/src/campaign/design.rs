@@ -1,63 +1,54 @@
-//! The campaign design: seeded Latin Hypercube samples (`srths_uq::latin_hypercube`) mapped
-//! through the six lognormal marginals of MODEL.md Table 1 (`srths_uq::campaign_inputs`).
+//! The campaign design: seeded Latin Hypercube (`srths_uq::latin_hypercube`) or plain Monte
+//! Carlo (`srths_uq::lhs::monte_carlo`) points of the unit cube, mapped through each input's
+//! inverse CDF.
 
-use crate::wiring::CAMPAIGN_PARAMETERS;
-use anyhow::{Result, bail};
+use crate::study::{CampaignStudy, Design};
 
-/// `n` rows of the six inputs (SI, in [`CAMPAIGN_PARAMETERS`] order) for `seed`.
-pub fn lhs_design(n: usize, seed: u64) -> Result<Vec<[f64; 6]>> {
-    if n == 0 {
-        bail!("the number of samples must be at least 1");
-    }
-    let inputs = srths_uq::campaign_inputs();
-    let names: Vec<&str> = srths_uq::CAMPAIGN_INPUTS.iter().map(|c| c.name).collect();
-    let columns: Vec<&str> = CAMPAIGN_PARAMETERS.iter().map(|p| p.column).collect();
-    if names != columns {
-        bail!("srths_uq's campaign inputs {names:?} do not match the master's columns {columns:?}");
-    }
-    Ok(srths_uq::latin_hypercube(n, 6, seed)
-        .iter()
+/// The design of a campaign: `samples` rows of the inputs (SI, in study order).
+pub fn design(c: &CampaignStudy) -> Vec<Vec<f64>> {
+    let d = c.inputs.len();
+    let unit = match c.design {
+        Design::Lhs => srths_uq::latin_hypercube(c.samples, d, c.seed),
+        Design::MonteCarlo => srths_uq::lhs::monte_carlo(c.samples, d, c.seed),
+    };
+    unit.iter()
         .map(|p| {
-            let x = inputs.from_unit(p);
-            [x[0], x[1], x[2], x[3], x[4], x[5]]
+            c.inputs
+                .iter()
+                .zip(p)
+                .map(|(i, &p)| i.distribution.inv_cdf(p))
+                .collect()
         })
-        .collect())
-}
-
-/// The marginals, for the campaign settings.
-pub fn marginals_json() -> serde_json::Value {
-    serde_json::Value::Array(
-        srths_uq::CAMPAIGN_INPUTS
-            .iter()
-            .map(|c| {
-                serde_json::json!({
-                    "name": c.name, "distribution": "lognormal", "mean": c.mean, "std": c.std,
-                    "unit": c.unit,
-                })
-            })
-            .collect(),
-    )
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study::Study;
+    use std::path::Path;
 
     #[test]
     fn seeded_design_has_the_table_1_means() {
-        let a = lhs_design(200, 7).unwrap();
-        assert_eq!(a, lhs_design(200, 7).unwrap());
-        assert_ne!(a, lhs_design(200, 8).unwrap());
-        let means = crate::wiring::NOMINAL_INPUTS;
-        for j in 0..6 {
+        let mut c = Study::default_study(Path::new("."))
+            .unwrap()
+            .campaign
+            .unwrap();
+        let a = design(&c);
+        assert_eq!(a.len(), 200);
+        assert_eq!(a, design(&c));
+        for (j, input) in c.inputs.iter().enumerate() {
             let m = a.iter().map(|r| r[j]).sum::<f64>() / a.len() as f64;
             // LHS with 200 strata: the sample mean is within 1 % of the lognormal mean.
-            assert!(
-                (m / means[j] - 1.0).abs() < 0.01,
-                "input {j}: {m} vs {}",
-                means[j]
-            );
+            let mean = input.distribution.mean();
+            assert!((m / mean - 1.0).abs() < 0.01, "input {j}: {m} vs {mean}");
             assert!(a.iter().all(|r| r[j] > 0.0));
         }
+        c.seed += 1;
+        assert_ne!(a, design(&c));
+        c.design = Design::MonteCarlo;
+        let mc = design(&c);
+        assert_eq!(mc.len(), 200);
+        assert_ne!(mc, a);
     }
 }

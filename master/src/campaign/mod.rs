@@ -4,14 +4,19 @@
 
 pub mod design;
 pub mod results_file;
+pub mod surrogate;
 
 use crate::backend::Backend;
+use crate::excitation::{Excitation, ExcitationSettings};
 use crate::hybrid::run_hybrid;
-use crate::qoi::RunMetrics;
-use crate::wiring::{CAMPAIGN_PROBES, parameter_values};
+use crate::record::Record;
+use crate::study::{Design, ParamValue, QoiSpec, Signal, SurrogateStudy};
+use crate::system::System;
 use anyhow::{Context, Result, bail};
 use results_file::{Outcome, ResultRow, ResultsFile};
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
@@ -23,7 +28,7 @@ pub const RESULTS_CSV: &str = "results.csv";
 pub const CAMPAIGN_JSON: &str = "campaign.json";
 
 /// SHA-256 (hex) of a design, over the text of its values, to pin it in the settings.
-pub fn design_sha256(design: &[[f64; 6]]) -> String {
+pub fn design_sha256(design: &[Vec<f64>]) -> String {
     let mut h = Sha256::new();
     for row in design {
         for v in row {
@@ -35,17 +40,190 @@ pub fn design_sha256(design: &[[f64; 6]]) -> String {
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// What a campaign runs.
-pub struct CampaignSpec {
-    /// Everything that determines the results (seed, design, record, excitation, back end,
-    /// versions). A resumed campaign must have exactly the same settings.
-    pub settings: serde_json::Value,
-    /// One row of the six inputs (SI) per sample.
-    pub design: Vec<[f64; 6]>,
-    /// Ground acceleration samples (m/s^2) at `step`.
-    pub accel: Arc<Vec<f64>>,
+/// An uncertain input as recorded in campaign.json (what `srths surrogate` reads).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputSettings {
+    /// Column in the results file.
+    pub column: String,
+    /// The parameter it sets (`unit.parameter`).
+    pub target: String,
+    /// Its distribution (SI).
+    pub distribution: srths_uq::Distribution,
+    /// The parameter's unit.
+    pub unit: String,
+    /// Label for figures.
+    pub label: String,
+}
+
+/// A QoI as recorded in campaign.json.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QoiSettings {
+    /// The study's definition.
+    #[serde(flatten)]
+    pub spec: QoiSpec,
+    /// Its unit.
+    pub unit: String,
+}
+
+/// A unit as recorded in campaign.json: its FMU file's name (the FMU itself is pinned by the
+/// back end's digests) and the parameter values set by the study and `--set`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UnitSettings {
+    /// Unit name.
+    pub name: String,
+    /// File name of its FMU.
+    pub fmu: String,
+    /// Parameter values (the last assignment of each).
+    pub parameters: BTreeMap<String, ParamValue>,
+}
+
+/// Everything that determines a campaign's results. A resumed campaign must have exactly the
+/// same settings; `srths surrogate` reads the inputs and QoIs from here.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CampaignSettings {
+    /// The study's title.
+    pub title: String,
+    /// Latin Hypercube or Monte Carlo.
+    pub design: Design,
+    /// Number of samples.
+    pub samples: usize,
+    /// Seed of the design.
+    pub seed: u64,
+    /// SHA-256 of the design's values as text.
+    pub design_sha256: String,
+    /// The uncertain inputs, in column order.
+    pub inputs: Vec<InputSettings>,
+    /// The QoIs, in column order.
+    pub qois: Vec<QoiSettings>,
     /// Communication step (s).
     pub step: f64,
+    /// The units.
+    pub units: Vec<UnitSettings>,
+    /// The connections, `from -> to`, the excitation's included.
+    pub connections: Vec<String>,
+    /// The record: name, SHA-256 of its file, number of samples.
+    pub record: serde_json::Value,
+    /// The excitation settings of the study (before any campaign input changes them).
+    pub excitation: ExcitationSettings,
+    /// What the runs are made of (FMU digests and GUIDs).
+    pub backend: serde_json::Value,
+    /// Software versions.
+    pub versions: BTreeMap<String, String>,
+    /// The header of the results file.
+    pub results_columns: Vec<String>,
+}
+
+impl CampaignSettings {
+    /// The settings of the campaign of `system` over `design`.
+    pub fn new(
+        system: &System,
+        record: &Record,
+        backend: &dyn Backend,
+        design: &[Vec<f64>],
+    ) -> Result<CampaignSettings> {
+        let s = &system.study;
+        let c = s.campaign()?;
+        let inputs: Vec<InputSettings> = system
+            .inputs
+            .iter()
+            .map(|i| InputSettings {
+                column: i.spec.column.clone(),
+                target: i.spec.target.to_string(),
+                distribution: i.spec.distribution,
+                unit: i.unit.clone(),
+                label: i.label.clone(),
+            })
+            .collect();
+        let qois: Vec<QoiSettings> = s
+            .qois
+            .iter()
+            .zip(&system.qoi_units)
+            .map(|(q, u)| QoiSettings {
+                spec: q.clone(),
+                unit: u.clone(),
+            })
+            .collect();
+        let results_columns = results_file::header(
+            &inputs.iter().map(|i| i.column.clone()).collect::<Vec<_>>(),
+            &qois.iter().map(|q| q.spec.column.clone()).collect::<Vec<_>>(),
+        );
+        Ok(CampaignSettings {
+            title: s.title.clone(),
+            design: c.design,
+            samples: c.samples,
+            seed: c.seed,
+            design_sha256: design_sha256(design),
+            inputs,
+            qois,
+            step: s.step,
+            units: s
+                .units
+                .iter()
+                .map(|u| UnitSettings {
+                    name: u.name.clone(),
+                    fmu: u
+                        .fmu
+                        .file_name()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
+                    parameters: u
+                        .parameters
+                        .iter()
+                        .map(|p| (p.var.clone(), p.value.clone()))
+                        .collect(),
+                })
+                .collect(),
+            connections: s
+                .connections
+                .iter()
+                .map(|c| format!("{} -> {}", c.from, c.to))
+                .collect(),
+            record: serde_json::json!({
+                "name": record.name, "sha256": record.sha256, "samples": record.time.len(),
+            }),
+            excitation: system.excitation_for(None),
+            backend: backend.describe(),
+            versions: BTreeMap::from([("srths".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
+            results_columns,
+        })
+    }
+}
+
+/// The differences between two JSON values, as `path: recorded X, requested Y` lines.
+pub fn json_differences(path: &str, old: &serde_json::Value, new: &serde_json::Value, out: &mut Vec<String>) {
+    use serde_json::Value;
+    match (old, new) {
+        (Value::Object(a), Value::Object(b)) => {
+            let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+            for k in keys {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                json_differences(&p, a.get(k).unwrap_or(&Value::Null), b.get(k).unwrap_or(&Value::Null), out);
+            }
+        }
+        (Value::Array(a), Value::Array(b)) if a.len() == b.len() => {
+            for (i, (x, y)) in a.iter().zip(b).enumerate() {
+                json_differences(&format!("{path}[{i}]"), x, y, out);
+            }
+        }
+        _ if old != new => out.push(format!("{path}: recorded {old}, requested {new}")),
+        _ => {}
+    }
+}
+
+/// What a campaign runs.
+pub struct CampaignSpec<'a> {
+    /// The checked system (units, parameters, connections, QoIs, inputs).
+    pub system: &'a System,
+    /// The record the excitation plays.
+    pub record: &'a Record,
+    /// Everything that determines the results; a resumed campaign must have the same.
+    pub settings: CampaignSettings,
+    /// The surrogate settings, recorded beside them for `srths surrogate`.
+    pub surrogate: SurrogateStudy,
+    /// The study file, recorded for the reader.
+    pub study_source: String,
+    /// One row of the inputs (SI, in study order) per sample.
+    pub design: Vec<Vec<f64>>,
     /// Worker threads.
     pub workers: usize,
     /// Show a progress bar on stderr.
@@ -71,13 +249,54 @@ pub struct CampaignSummary {
     pub results: PathBuf,
 }
 
-fn read_settings(json: &Path) -> Result<Option<serde_json::Value>> {
-    match std::fs::read_to_string(json) {
-        Ok(text) => {
-            let v: serde_json::Value = serde_json::from_str(&text)
-                .with_context(|| format!("campaign file {} is not valid JSON", json.display()))?;
-            Ok(v.get("settings").cloned())
+/// The signals a campaign run records: those its QoIs use, in order of first use.
+pub fn qoi_signals(system: &System) -> Vec<Signal> {
+    let mut out: Vec<Signal> = Vec::new();
+    for q in &system.study.qois {
+        for name in std::iter::once(&q.signal).chain(q.target.as_ref()) {
+            if !out.iter().any(|s| &s.column == name) {
+                if let Some(s) = system.study.signals.iter().find(|s| &s.column == name) {
+                    out.push(s.clone());
+                }
+            }
         }
+    }
+    out
+}
+
+/// One sample: the hybrid run at its inputs and its QoIs.
+fn run_sample(
+    factory: &mut dyn crate::backend::UnitFactory,
+    spec: &CampaignSpec,
+    shared: &(Arc<Vec<f64>>, usize),
+    probes: &[Signal],
+    inputs: &[f64],
+) -> Result<Vec<f64>> {
+    let system = spec.system;
+    let own;
+    let (accel, record_samples) = if system.excitation_is_uncertain() {
+        let e = Excitation::new(spec.record, &system.excitation_for(Some(inputs)))?;
+        own = (Arc::new(e.accel.clone()), e.record_samples());
+        &own
+    } else {
+        shared
+    };
+    let series = run_hybrid(
+        factory,
+        &system.assignments(inputs),
+        accel,
+        system.study.step,
+        &system.study.connections,
+        probes,
+    )?;
+    crate::qoi::evaluate(&system.study.qois, &series, system.study.step, *record_samples)
+}
+
+fn read_json(json: &Path) -> Result<Option<serde_json::Value>> {
+    match std::fs::read_to_string(json) {
+        Ok(text) => Ok(Some(serde_json::from_str(&text).with_context(|| {
+            format!("campaign file {} is not valid JSON", json.display())
+        })?)),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         Err(e) => Err(e).with_context(|| format!("cannot read {}", json.display())),
     }
@@ -100,7 +319,7 @@ fn write_json_atomically(path: &Path, value: &serde_json::Value) -> Result<()> {
 /// not the campaign was interrupted.
 pub fn run_campaign(
     backend: &dyn Backend,
-    spec: &CampaignSpec,
+    spec: &CampaignSpec<'_>,
     dir: &Path,
 ) -> Result<CampaignSummary> {
     let start = Instant::now();
@@ -110,13 +329,19 @@ pub fn run_campaign(
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let json = dir.join(CAMPAIGN_JSON);
     let csv_path = dir.join(RESULTS_CSV);
-    match read_settings(&json)? {
-        Some(old) if old != spec.settings => bail!(
-            "{} holds a campaign with other settings; use another output directory (recorded: {old}, requested: {})",
-            json.display(),
-            spec.settings
-        ),
-        Some(_) => {}
+    let settings = serde_json::to_value(&spec.settings)?;
+    match read_json(&json)? {
+        Some(old) => {
+            let mut diff = Vec::new();
+            json_differences("", &old["settings"], &settings, &mut diff);
+            if !diff.is_empty() {
+                bail!(
+                    "{} holds a campaign with other settings; use another output folder, or the recorded settings. What changed:\n  {}",
+                    json.display(),
+                    diff.join("\n  ")
+                );
+            }
+        }
         None => {
             if csv_path.exists() {
                 bail!(
@@ -127,12 +352,20 @@ pub fn run_campaign(
             }
         }
     }
-    write_json_atomically(
-        &json,
-        &serde_json::json!({ "settings": spec.settings, "status": { "completed": false } }),
-    )?;
+    let record = |status: serde_json::Value| {
+        serde_json::json!({
+            "study": spec.study_source,
+            "settings": settings,
+            "surrogate": spec.surrogate,
+            "status": status,
+        })
+    };
+    write_json_atomically(&json, &record(serde_json::json!({ "completed": false })))?;
 
-    let mut results = ResultsFile::open(&csv_path, &spec.design)?;
+    let mut results = ResultsFile::open(&csv_path, &spec.settings.results_columns, &spec.design)?;
+    let nominal = Excitation::new(spec.record, &spec.system.excitation_for(None))?;
+    let shared = (Arc::new(nominal.accel.clone()), nominal.record_samples());
+    let probes = qoi_signals(spec.system);
     let resumed = results.len();
     let done: std::collections::BTreeSet<usize> = results.finished().collect();
     let todo: Vec<usize> = (0..spec.design.len())
@@ -162,7 +395,7 @@ pub fn run_campaign(
     let outcome: Result<()> = std::thread::scope(|scope| {
         for _ in 0..workers {
             let tx = tx.clone();
-            let (todo, next, stop) = (&todo, &next, &stop);
+            let (todo, next, stop, shared, probes) = (&todo, &next, &stop, &shared, &probes);
             scope.spawn(move || {
                 let mut factory = match backend.factory() {
                     Ok(f) => Some(f),
@@ -172,7 +405,7 @@ pub fn run_campaign(
                         while let Some(&s) = todo.get(next.fetch_add(1, Ordering::SeqCst)) {
                             let row = ResultRow {
                                 sample: s,
-                                inputs: spec.design[s],
+                                inputs: spec.design[s].clone(),
                                 outcome: Outcome::Failed(reason.clone()),
                             };
                             if tx.send(row).is_err() {
@@ -189,22 +422,12 @@ pub fn run_campaign(
                     let Some(&s) = todo.get(next.fetch_add(1, Ordering::SeqCst)) else {
                         break;
                     };
-                    let inputs = spec.design[s];
-                    let params = parameter_values(&inputs);
-                    let result = run_hybrid(
-                        factory.as_mut(),
-                        &params,
-                        &spec.accel,
-                        spec.step,
-                        CAMPAIGN_PROBES,
-                    )
-                    .and_then(|series| RunMetrics::from_series(&series, spec.step));
-                    let outcome = match result {
-                        Ok(m) => {
-                            Outcome::Ok([m.qoi_mean_abs_x1, m.qoi_mean_abs_f, m.j1, m.j2, m.j3])
-                        }
-                        Err(e) => Outcome::Failed(format!("{e:#}")),
-                    };
+                    let inputs = spec.design[s].clone();
+                    let outcome =
+                        match run_sample(factory.as_mut(), spec, shared, probes, &inputs) {
+                            Ok(q) => Outcome::Ok(q),
+                            Err(e) => Outcome::Failed(format!("{e:#}")),
+                        };
                     if tx
                         .send(ResultRow {
                             sample: s,
@@ -240,15 +463,8 @@ pub fn run_campaign(
             spec.design.len()
         );
     }
+    let n_failed = results.failed();
     results.finalize()?;
-
-    let mut n_failed = 0;
-    let mut reader = csv::Reader::from_path(&csv_path)?;
-    for r in reader.records() {
-        if &r?[12] == "failed" {
-            n_failed += 1;
-        }
-    }
     let summary = CampaignSummary {
         n_samples: spec.design.len(),
         resumed,
@@ -260,17 +476,14 @@ pub fn run_campaign(
     };
     write_json_atomically(
         &json,
-        &serde_json::json!({
-            "settings": spec.settings,
-            "status": {
-                "completed": true,
-                "n_ok": summary.n_ok,
-                "n_failed": summary.n_failed,
-                "resumed_samples": resumed,
-                "last_invocation_wall_time_s": summary.wall_time_s,
-                "last_invocation_workers": workers,
-            }
-        }),
+        &record(serde_json::json!({
+            "completed": true,
+            "n_ok": summary.n_ok,
+            "n_failed": summary.n_failed,
+            "resumed_samples": resumed,
+            "last_invocation_wall_time_s": summary.wall_time_s,
+            "last_invocation_workers": workers,
+        })),
     )?;
     Ok(summary)
 }

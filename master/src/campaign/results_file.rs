@@ -8,16 +8,23 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The header, exactly (defined once, by the reader in `srths_uq::results`): inputs in SI (m, m,
-/// kg, 1, N.s/m, N), QoIs in m and N, J1 in s, J2 and J3 in %, status `ok` or `failed`, error
-/// the reason of a failure.
-pub use srths_uq::results::HEADER;
+/// The header of a campaign's results: `sample`, the input columns (SI, the parameters'
+/// units), the QoI columns (their units in campaign.json), `status` (`ok` or `failed`) and
+/// `error` (the reason of a failure).
+pub fn header(inputs: &[String], qois: &[String]) -> Vec<String> {
+    let mut h = vec!["sample".to_string()];
+    h.extend(inputs.iter().cloned());
+    h.extend(qois.iter().cloned());
+    h.push("status".into());
+    h.push("error".into());
+    h
+}
 
 /// The result of one run for the CSV.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
-    /// QoIs and tracking metrics: [mean |x1| (m), mean |f| (N), J1 (s), J2 (%), J3 (%)].
-    Ok([f64; 5]),
+    /// The QoIs, in study order.
+    Ok(Vec<f64>),
     /// Why the run failed.
     Failed(String),
 }
@@ -27,8 +34,8 @@ pub enum Outcome {
 pub struct ResultRow {
     /// Sample index (0-based, the row of the design).
     pub sample: usize,
-    /// The six inputs (SI), in [`crate::wiring::CAMPAIGN_PARAMETERS`] order.
-    pub inputs: [f64; 6],
+    /// The inputs (SI), in study order.
+    pub inputs: Vec<f64>,
     /// What the run gave.
     pub outcome: Outcome,
 }
@@ -39,9 +46,9 @@ pub fn format_value(v: f64) -> String {
 }
 
 impl ResultRow {
-    /// The row's fields as written to the CSV.
-    pub fn fields(&self) -> Vec<String> {
-        let mut f = Vec::with_capacity(HEADER.len());
+    /// The row's fields as written to the CSV, for `n_qois` QoIs.
+    pub fn fields(&self, n_qois: usize) -> Vec<String> {
+        let mut f = Vec::with_capacity(self.inputs.len() + n_qois + 3);
         f.push(self.sample.to_string());
         f.extend(self.inputs.iter().map(|&v| format_value(v)));
         match &self.outcome {
@@ -51,7 +58,7 @@ impl ResultRow {
                 f.push(String::new());
             }
             Outcome::Failed(reason) => {
-                f.extend(std::iter::repeat_n(String::new(), 5));
+                f.extend(std::iter::repeat_n(String::new(), n_qois));
                 f.push("failed".into());
                 // One line per row, so that a torn write can only affect the last line.
                 f.push(reason.replace(['\n', '\r'], " "));
@@ -73,17 +80,20 @@ fn encode_line(fields: &[String]) -> Result<Vec<u8>> {
 /// A results file open for appending, with the rows already in it.
 pub struct ResultsFile {
     path: PathBuf,
+    header: Vec<String>,
     file: File,
     /// Finished rows by sample index, as their CSV fields.
     rows: BTreeMap<usize, Vec<String>>,
 }
 
 impl ResultsFile {
-    /// Opens `path` for a campaign of `design.len()` samples. A missing or empty file is
-    /// started with the header. An existing one is parsed: a last line without its newline (a
-    /// write torn by a kill) is cut off; every complete row must belong to the design (same
-    /// sample index and the same input values as text), else the campaign refuses to resume.
-    pub fn open(path: &Path, design: &[[f64; 6]]) -> Result<ResultsFile> {
+    /// Opens `path` for a campaign of `design.len()` samples with the columns `header`. A
+    /// missing or empty file is started with the header. An existing one is parsed: a last
+    /// line without its newline (a write torn by a kill) is cut off; every complete row must
+    /// belong to the design (same sample index and the same input values as text), else the
+    /// campaign refuses to resume.
+    pub fn open(path: &Path, header: &[String], design: &[Vec<f64>]) -> Result<ResultsFile> {
+        let n_inputs = design.first().map(Vec::len).unwrap_or(0);
         let name = path.display();
         let mut rows = BTreeMap::new();
         let existing = match std::fs::read(path) {
@@ -99,20 +109,20 @@ impl ResultsFile {
             let mut reader = csv::ReaderBuilder::new()
                 .has_headers(true)
                 .from_reader(&existing[..complete]);
-            let header = reader
+            let found = reader
                 .headers()
                 .with_context(|| format!("results {name}: unreadable header"))?;
-            if header.iter().ne(HEADER.iter().copied()) {
+            if found.iter().ne(header.iter().map(String::as_str)) {
                 bail!(
-                    "results {name}: header {:?} is not the campaign header {HEADER:?}",
-                    header.iter().collect::<Vec<_>>()
+                    "results {name}: header {:?} is not the campaign header {header:?}",
+                    found.iter().collect::<Vec<_>>()
                 );
             }
             for (i, record) in reader.records().enumerate() {
                 let line = i + 2;
                 let record = record.with_context(|| format!("results {name}, line {line}"))?;
                 let fields: Vec<String> = record.iter().map(String::from).collect();
-                if fields.len() != HEADER.len() {
+                if fields.len() != header.len() {
                     bail!("results {name}, line {line}: {} fields", fields.len());
                 }
                 let sample: usize = fields[0].parse().with_context(|| {
@@ -127,7 +137,7 @@ impl ResultsFile {
                         design.len()
                     );
                 };
-                if (0..6).any(|j| fields[1 + j] != format_value(inputs[j])) {
+                if (0..n_inputs).any(|j| fields[1 + j] != format_value(inputs[j])) {
                     bail!(
                         "results {name}, line {line}: the inputs of sample {sample} differ from this campaign's design (another seed or settings?)"
                     );
@@ -149,12 +159,12 @@ impl ResultsFile {
         use std::io::Seek;
         file.seek(std::io::SeekFrom::End(0))?;
         if complete == 0 {
-            let header: Vec<String> = HEADER.iter().map(|s| s.to_string()).collect();
-            file.write_all(&encode_line(&header)?)?;
+            file.write_all(&encode_line(header)?)?;
             file.flush()?;
         }
         Ok(ResultsFile {
             path: path.to_path_buf(),
+            header: header.to_vec(),
             file,
             rows,
         })
@@ -163,6 +173,12 @@ impl ResultsFile {
     /// Samples already finished.
     pub fn finished(&self) -> impl Iterator<Item = usize> + '_ {
         self.rows.keys().copied()
+    }
+
+    /// Number of finished samples whose status is `failed`.
+    pub fn failed(&self) -> usize {
+        let status = self.header.len() - 2;
+        self.rows.values().filter(|f| f[status] == "failed").count()
     }
 
     /// Number of finished samples.
@@ -177,7 +193,7 @@ impl ResultsFile {
 
     /// Appends one finished row at once (a single write of the whole line).
     pub fn append(&mut self, row: &ResultRow) -> Result<()> {
-        let fields = row.fields();
+        let fields = row.fields(self.header.len() - 3 - row.inputs.len());
         self.file
             .write_all(&encode_line(&fields)?)
             .with_context(|| format!("cannot append to {}", self.path.display()))?;
@@ -196,8 +212,7 @@ impl ResultsFile {
             .unwrap_or(Path::new("."));
         let mut tmp = tempfile::NamedTempFile::new_in(dir)
             .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-        let header: Vec<String> = HEADER.iter().map(|s| s.to_string()).collect();
-        tmp.write_all(&encode_line(&header)?)?;
+        tmp.write_all(&encode_line(&self.header)?)?;
         for fields in self.rows.values() {
             tmp.write_all(&encode_line(fields)?)?;
         }
@@ -212,20 +227,31 @@ impl ResultsFile {
 mod tests {
     use super::*;
 
-    fn design() -> Vec<[f64; 6]> {
+    fn design() -> Vec<Vec<f64>> {
         (0..4)
-            .map(|i| [0.7 + i as f64 * 0.01, 0.6, 1000.0 / 3.0, 0.05, 978.0, 60.11])
+            .map(|i| vec![0.7 + i as f64 * 0.01, 0.6, 1000.0 / 3.0, 0.05, 978.0, 60.11])
             .collect()
     }
 
-    fn row(sample: usize, d: &[[f64; 6]]) -> ResultRow {
+    fn names(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    fn paper_header() -> Vec<String> {
+        header(
+            &names(&["L_b", "L_c", "M", "Z", "K_xa", "K_wa"]),
+            &names(&["qoi_mean_abs_x1", "qoi_mean_abs_f", "J1", "J2", "J3"]),
+        )
+    }
+
+    fn row(sample: usize, d: &[Vec<f64>]) -> ResultRow {
         ResultRow {
             sample,
-            inputs: d[sample],
+            inputs: d[sample].clone(),
             outcome: if sample == 2 {
                 Outcome::Failed("fmi2DoStep failed:\n \"bad\", value".into())
             } else {
-                Outcome::Ok([1e-4 * sample as f64, 200.0, 0.0, 1.5, 3.25])
+                Outcome::Ok(vec![1e-4 * sample as f64, 200.0, 0.0, 1.5, 3.25])
             },
         }
     }
@@ -233,19 +259,20 @@ mod tests {
     #[test]
     fn append_resume_torn_line_and_sorted_finalize() {
         let d = design();
+        let h = paper_header();
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("results.csv");
-        let mut f = ResultsFile::open(&p, &d).unwrap();
+        let mut f = ResultsFile::open(&p, &h, &d).unwrap();
         f.append(&row(3, &d)).unwrap();
         f.append(&row(1, &d)).unwrap();
         drop(f);
         // A torn write of row 0.
         let mut text = std::fs::read_to_string(&p).unwrap();
-        let full = encode_line(&row(0, &d).fields()).unwrap();
+        let full = encode_line(&row(0, &d).fields(5)).unwrap();
         text.push_str(std::str::from_utf8(&full[..full.len() / 2]).unwrap());
         std::fs::write(&p, &text).unwrap();
 
-        let mut f = ResultsFile::open(&p, &d).unwrap();
+        let mut f = ResultsFile::open(&p, &h, &d).unwrap();
         assert_eq!(f.finished().collect::<Vec<_>>(), vec![1, 3]);
         f.append(&row(2, &d)).unwrap();
         f.append(&row(0, &d)).unwrap();
@@ -253,7 +280,7 @@ mod tests {
 
         // The same rows written in order, uninterrupted.
         let q = dir.path().join("reference.csv");
-        let mut g = ResultsFile::open(&q, &d).unwrap();
+        let mut g = ResultsFile::open(&q, &h, &d).unwrap();
         for s in 0..4 {
             g.append(&row(s, &d)).unwrap();
         }
@@ -270,25 +297,26 @@ mod tests {
         assert_eq!(&recs[2][13], "fmi2DoStep failed:  \"bad\", value");
         assert_eq!(recs[1][3].parse::<f64>().unwrap(), 1000.0 / 3.0);
         // Finished rows survive a resume of the completed file.
-        assert_eq!(ResultsFile::open(&p, &d).unwrap().len(), 4);
+        assert_eq!(ResultsFile::open(&p, &h, &d).unwrap().len(), 4);
     }
 
     #[test]
     fn refuses_rows_from_another_design() {
         let d = design();
+        let h = paper_header();
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("results.csv");
-        let mut f = ResultsFile::open(&p, &d).unwrap();
+        let mut f = ResultsFile::open(&p, &h, &d).unwrap();
         f.append(&row(1, &d)).unwrap();
         drop(f);
         let mut other = d.clone();
         other[1][0] += 1e-9;
-        let e = ResultsFile::open(&p, &other).err().unwrap().to_string();
+        let e = ResultsFile::open(&p, &h, &other).err().unwrap().to_string();
         assert!(e.contains("line 2") && e.contains("sample 1"), "{e}");
-        let e = ResultsFile::open(&p, &d[..1]).err().unwrap().to_string();
+        let e = ResultsFile::open(&p, &h, &d[..1]).err().unwrap().to_string();
         assert!(e.contains("outside"), "{e}");
         std::fs::write(&p, "a,b\n").unwrap();
-        let e = ResultsFile::open(&p, &d).err().unwrap().to_string();
+        let e = ResultsFile::open(&p, &h, &d).err().unwrap().to_string();
         assert!(e.contains("header"), "{e}");
     }
 }

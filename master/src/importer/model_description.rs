@@ -2,7 +2,9 @@
 //! attribute strings, then checked and converted into typed values with errors that name the
 //! element, the attribute and the FMU.
 
+use std::cmp::Ordering;
 use std::collections::HashMap;
+use std::fmt;
 
 use serde::Deserialize;
 
@@ -113,18 +115,26 @@ pub enum Initial {
 }
 
 /// The base type of a variable with its type-specific attributes.
+///
+/// `unit`, `min` and `max` are each the variable's own or, failing that, its declaredType's
+/// (each attribute separately: the variable's overrides the declared type's). The parser checks
+/// that min <= max, that a Real min or max is a finite number, and that a start value lies within
+/// [min, max] (FMI 2.0, section 2.2.7).
 #[derive(Debug, Clone, PartialEq)]
 pub enum VariableType {
-    /// `unit` is the variable's own or, failing that, its declaredType's.
     Real {
         start: Option<f64>,
         unit: Option<String>,
+        min: Option<f64>,
+        max: Option<f64>,
         declared_type: Option<String>,
         /// 1-based index of the state this variable is the derivative of.
         derivative: Option<usize>,
     },
     Integer {
         start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
         declared_type: Option<String>,
     },
     Boolean {
@@ -182,6 +192,23 @@ impl Variable {
         match &self.variable_type {
             VariableType::Real { unit, .. } => unit.as_deref(),
             _ => None,
+        }
+    }
+
+    /// `(min, max)` of a Real variable (own or declared type's); `(None, None)` for other types.
+    pub fn real_range(&self) -> (Option<f64>, Option<f64>) {
+        match self.variable_type {
+            VariableType::Real { min, max, .. } => (min, max),
+            _ => (None, None),
+        }
+    }
+
+    /// `(min, max)` of an Integer variable (own or declared type's); `(None, None)` for other
+    /// types (Enumerations included).
+    pub fn integer_range(&self) -> (Option<i32>, Option<i32>) {
+        match self.variable_type {
+            VariableType::Integer { min, max, .. } => (min, max),
+            _ => (None, None),
         }
     }
 }
@@ -381,12 +408,26 @@ struct RawSimpleType {
     name: Option<String>,
     #[serde(rename = "Real")]
     real: Option<RawTypeReal>,
+    #[serde(rename = "Integer")]
+    integer: Option<RawTypeInteger>,
 }
 
 #[derive(Deserialize)]
 struct RawTypeReal {
     #[serde(rename = "@unit")]
     unit: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawTypeInteger {
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -439,6 +480,10 @@ struct RawTyped {
     start: Option<String>,
     #[serde(rename = "@unit")]
     unit: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
     #[serde(rename = "@declaredType")]
     declared_type: Option<String>,
     #[serde(rename = "@derivative")]
@@ -470,6 +515,38 @@ struct RawUnknown {
 }
 
 // ---- checking and conversion ----
+
+/// The checked attributes of a `<SimpleType>` that the variables declaring it inherit.
+enum DeclaredType {
+    Real {
+        unit: Option<String>,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Integer {
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+}
+
+/// A min or max in effect for a variable: its own, or inherited from its declaredType.
+#[derive(Clone, Copy)]
+struct Bound<'a, T> {
+    attribute: &'static str,
+    value: T,
+    /// The declaredType it comes from; `None` if the variable (or SimpleType) states it.
+    inherited_from: Option<&'a str>,
+}
+
+impl<T: fmt::Debug> fmt::Display for Bound<'_, T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} {:?}", self.attribute, self.value)?;
+        match self.inherited_from {
+            Some(declared_type) => write!(f, " (from declaredType \"{declared_type}\")"),
+            None => Ok(()),
+        }
+    }
+}
 
 struct Checker<'a> {
     source: &'a str,
@@ -512,6 +589,65 @@ impl Checker<'_> {
 
     fn int(&self, value: &Option<String>, what: &str) -> Result<Option<i32>, ImportError> {
         self.parse(value, what, "a 32-bit integer")
+    }
+
+    /// A Real min or max: a finite number (xs:double also allows INF, -INF and NaN, which make no
+    /// sense as a bound and are refused).
+    fn finite_real(&self, value: &Option<String>, what: &str) -> Result<Option<f64>, ImportError> {
+        match self.real(value, what)? {
+            Some(x) if !x.is_finite() => Err(self.error(format!(
+                "{what} = \"{}\" is not a finite real number",
+                value.as_deref().unwrap_or_default()
+            ))),
+            x => Ok(x),
+        }
+    }
+
+    /// Resolves min and max of `owner` (a Real or Integer element, `kind`): each is the own bound
+    /// or, failing that, the declared type's; checks min <= max and min <= start <= max.
+    fn range<T: PartialOrd + Copy + fmt::Debug>(
+        &self,
+        kind: &str,
+        owner: &str,
+        own: (Option<T>, Option<T>),
+        declared: Option<(&str, Option<T>, Option<T>)>,
+        start: Option<T>,
+    ) -> Result<(Option<T>, Option<T>), ImportError> {
+        let (declared_name, declared_min, declared_max) = match declared {
+            Some((name, min, max)) => (Some(name), min, max),
+            None => (None, None, None),
+        };
+        let bound = |attribute, own: Option<T>, inherited: Option<T>| match own {
+            Some(value) => Some(Bound {
+                attribute,
+                value,
+                inherited_from: None,
+            }),
+            None => inherited.map(|value| Bound {
+                attribute,
+                value,
+                inherited_from: declared_name,
+            }),
+        };
+        let min = bound("min", own.0, declared_min);
+        let max = bound("max", own.1, declared_max);
+        if let Some((lo, hi)) = min.zip(max).filter(|(lo, hi)| lo.value > hi.value) {
+            return Err(self.error(format!("{kind} {lo} of {owner} is greater than its {hi}")));
+        }
+        if let Some(start) = start {
+            let check = |bound: Option<Bound<T>>, wrong: Ordering, relation: &str| match bound {
+                None => Ok(()),
+                Some(b) => match start.partial_cmp(&b.value) {
+                    Some(order) if order != wrong => Ok(()),
+                    _ => Err(self.error(format!(
+                        "{kind} start {start:?} of {owner} is {relation} its {b}"
+                    ))),
+                },
+            };
+            check(min, Ordering::Less, "less than")?;
+            check(max, Ordering::Greater, "greater than")?;
+        }
+        Ok((min.map(|b| b.value), max.map(|b| b.value)))
     }
 
     fn boolean(&self, value: &Option<String>, what: &str) -> Result<Option<bool>, ImportError> {
@@ -563,13 +699,7 @@ impl Checker<'_> {
             .into_iter()
             .map(|u| self.unit(u))
             .collect::<Result<Vec<_>, _>>()?;
-        let type_units: HashMap<String, String> = raw
-            .type_definitions
-            .map(|t| t.simple_types)
-            .unwrap_or_default()
-            .into_iter()
-            .filter_map(|t| Some((t.name?, t.real?.unit?)))
-            .collect();
+        let declared_types = self.declared_types(raw.type_definitions)?;
         let default_experiment = raw
             .default_experiment
             .map(|d| self.default_experiment(d))
@@ -578,7 +708,7 @@ impl Checker<'_> {
         let mut variables = Vec::with_capacity(raw_variables.len());
         let mut by_name = HashMap::with_capacity(raw_variables.len());
         for (i, raw_variable) in raw_variables.into_iter().enumerate() {
-            let variable = self.variable(raw_variable, i, &type_units)?;
+            let variable = self.variable(raw_variable, i, &declared_types)?;
             if by_name.insert(variable.name.clone(), i).is_some() {
                 return Err(self.error(format!(
                     "two ScalarVariables are named \"{}\"",
@@ -681,6 +811,44 @@ impl Checker<'_> {
         Ok(Unit { name, base_unit })
     }
 
+    /// The Real and Integer `<SimpleType>`s by name, with their min and max checked (unnamed
+    /// types, which no variable can declare, and other base types are skipped).
+    fn declared_types(
+        &self,
+        raw: Option<RawTypeDefinitions>,
+    ) -> Result<HashMap<String, DeclaredType>, ImportError> {
+        let mut types = HashMap::new();
+        for simple_type in raw.map(|t| t.simple_types).unwrap_or_default() {
+            let Some(name) = simple_type.name else {
+                continue;
+            };
+            let owner = format!("SimpleType \"{name}\"");
+            let declared = if let Some(real) = simple_type.real {
+                let own = (
+                    self.finite_real(&real.min, &format!("Real min of {owner}"))?,
+                    self.finite_real(&real.max, &format!("Real max of {owner}"))?,
+                );
+                let (min, max) = self.range("Real", &owner, own, None, None)?;
+                DeclaredType::Real {
+                    unit: real.unit,
+                    min,
+                    max,
+                }
+            } else if let Some(integer) = simple_type.integer {
+                let own = (
+                    self.int(&integer.min, &format!("Integer min of {owner}"))?,
+                    self.int(&integer.max, &format!("Integer max of {owner}"))?,
+                );
+                let (min, max) = self.range("Integer", &owner, own, None, None)?;
+                DeclaredType::Integer { min, max }
+            } else {
+                continue;
+            };
+            types.insert(name, declared);
+        }
+        Ok(types)
+    }
+
     fn default_experiment(
         &self,
         d: RawDefaultExperiment,
@@ -698,7 +866,7 @@ impl Checker<'_> {
         &self,
         raw: RawScalarVariable,
         index: usize,
-        type_units: &HashMap<String, String>,
+        declared_types: &HashMap<String, DeclaredType>,
     ) -> Result<Variable, ImportError> {
         let name = self.required(raw.name, &format!("name of ScalarVariable #{}", index + 1))?;
         let what = |attribute: &str| format!("attribute {attribute} of variable \"{name}\"");
@@ -757,26 +925,56 @@ impl Checker<'_> {
                 "variable \"{name}\" has both a {kind} and a {other} element"
             )));
         }
-        let start = format!("{kind} start of variable \"{name}\"");
+        let owner = format!("variable \"{name}\"");
+        let start = format!("{kind} start of {owner}");
+        let min = format!("{kind} min of {owner}");
+        let max = format!("{kind} max of {owner}");
+        let declared = t
+            .declared_type
+            .as_deref()
+            .and_then(|d| Some((d, declared_types.get(d)?)));
         let variable_type = match kind {
-            "Real" => VariableType::Real {
-                start: self.real(&t.start, &start)?,
-                unit: t.unit.or_else(|| {
-                    t.declared_type
-                        .as_ref()
-                        .and_then(|d| type_units.get(d).cloned())
-                }),
-                derivative: self.parse(
-                    &t.derivative,
-                    &format!("Real derivative of variable \"{name}\""),
-                    "a variable index",
-                )?,
-                declared_type: t.declared_type,
-            },
-            "Integer" => VariableType::Integer {
-                start: self.int(&t.start, &start)?,
-                declared_type: t.declared_type,
-            },
+            "Real" => {
+                let (declared_unit, declared_range) = match declared {
+                    Some((d, DeclaredType::Real { unit, min, max })) => {
+                        (unit.clone(), Some((d, *min, *max)))
+                    }
+                    _ => (None, None),
+                };
+                let start = self.real(&t.start, &start)?;
+                let own = (
+                    self.finite_real(&t.min, &min)?,
+                    self.finite_real(&t.max, &max)?,
+                );
+                let (min, max) = self.range("Real", &owner, own, declared_range, start)?;
+                VariableType::Real {
+                    start,
+                    unit: t.unit.or(declared_unit),
+                    min,
+                    max,
+                    derivative: self.parse(
+                        &t.derivative,
+                        &format!("Real derivative of {owner}"),
+                        "a variable index",
+                    )?,
+                    declared_type: t.declared_type,
+                }
+            }
+            "Integer" => {
+                let declared_range = match declared {
+                    Some((d, DeclaredType::Integer { min, max })) => Some((d, *min, *max)),
+                    _ => None,
+                };
+                let start = self.int(&t.start, &start)?;
+                let own = (self.int(&t.min, &min)?, self.int(&t.max, &max)?);
+                let (min, max) = self.range("Integer", &owner, own, declared_range, start)?;
+                VariableType::Integer {
+                    start,
+                    min,
+                    max,
+                    declared_type: t.declared_type,
+                }
+            }
             "Boolean" => VariableType::Boolean {
                 start: self.boolean(&t.start, &start)?,
                 declared_type: t.declared_type,

@@ -157,6 +157,7 @@ fn scalar_variables_of_every_type() {
 
     let f = md.variable("f").unwrap();
     assert_eq!(f.real_start(), Some(-1500.0));
+    assert_eq!(f.real_range(), (None, None), "no min or max anywhere");
     assert_eq!(
         f.unit(),
         Some("N"),
@@ -183,6 +184,8 @@ fn scalar_variables_of_every_type() {
         md.variable("seed").unwrap().variable_type,
         VariableType::Integer {
             start: Some(-42),
+            min: None,
+            max: None,
             declared_type: None
         }
     );
@@ -393,5 +396,380 @@ fn malformed_documents_give_errors_naming_what_is_wrong() {
             text.contains(expected),
             "expected \"{expected}\" in \"{text}\""
         );
+    }
+}
+
+/// Variables with min and max of their own, from their declaredType, or both.
+const RANGES: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="ranges" guid="g">
+  <CoSimulation modelIdentifier="ranges"/>
+  <TypeDefinitions>
+    <SimpleType name="Voltage"><Real quantity="Voltage" unit="V" min="0.0" max="10"/></SimpleType>
+    <SimpleType name="Count"><Integer min="1" max="200"/></SimpleType>
+    <SimpleType name="Mode">
+      <Enumeration><Item name="off" value="1"/><Item name="on" value="2"/></Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="gain" valueReference="0"><Real min="-1.5" max="2.5e3" start="1"/></ScalarVariable>
+    <ScalarVariable name="lower_only" valueReference="1"><Real min="0" start="0"/></ScalarVariable>
+    <ScalarVariable name="free" valueReference="2"><Real start="INF"/></ScalarVariable>
+    <ScalarVariable name="v_in" valueReference="3"><Real declaredType="Voltage" start="5"/></ScalarVariable>
+    <ScalarVariable name="v_low" valueReference="4"><Real declaredType="Voltage" max="3" start="3"/></ScalarVariable>
+    <ScalarVariable name="v_neg" valueReference="5"><Real declaredType="Voltage" unit="mV" min="-5"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="0"><Integer min="-3" max="3" start="0"/></ScalarVariable>
+    <ScalarVariable name="horizon" valueReference="1"><Integer declaredType="Count" start="10"/></ScalarVariable>
+    <ScalarVariable name="short" valueReference="2"><Integer declaredType="Count" max="20" start="20"/></ScalarVariable>
+    <ScalarVariable name="wide" valueReference="3"><Integer declaredType="Count" min="-2147483648" max="2147483647"/></ScalarVariable>
+    <ScalarVariable name="mode" valueReference="4"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>
+"#;
+
+/// RANGES with one substring replaced (the replaced text must occur).
+fn ranges_with(from: &str, to: &str) -> String {
+    assert!(RANGES.contains(from), "fixture lacks {from}");
+    RANGES.replacen(from, to, 1)
+}
+
+#[test]
+fn min_and_max_are_read_from_the_variable_element() {
+    let md = parse(RANGES).unwrap();
+    let gain = md.variable("gain").unwrap();
+    assert_eq!(
+        gain.variable_type,
+        VariableType::Real {
+            start: Some(1.0),
+            unit: None,
+            min: Some(-1.5),
+            max: Some(2500.0),
+            declared_type: None,
+            derivative: None
+        }
+    );
+    assert_eq!(gain.real_range(), (Some(-1.5), Some(2500.0)));
+    assert_eq!(gain.integer_range(), (None, None), "not an Integer");
+    assert_eq!(
+        md.variable("lower_only").unwrap().real_range(),
+        (Some(0.0), None),
+        "a start equal to min is within the range"
+    );
+    assert_eq!(
+        md.variable("free").unwrap().real_range(),
+        (None, None),
+        "no bound: any start, even INF"
+    );
+    let n = md.variable("n").unwrap();
+    assert_eq!(
+        n.variable_type,
+        VariableType::Integer {
+            start: Some(0),
+            min: Some(-3),
+            max: Some(3),
+            declared_type: None
+        }
+    );
+    assert_eq!(n.integer_range(), (Some(-3), Some(3)));
+    assert_eq!(n.real_range(), (None, None), "not a Real");
+}
+
+#[test]
+fn min_and_max_fall_back_to_the_declared_type() {
+    let md = parse(RANGES).unwrap();
+    let v_in = md.variable("v_in").unwrap();
+    assert_eq!(v_in.real_range(), (Some(0.0), Some(10.0)));
+    assert_eq!(v_in.unit(), Some("V"));
+    assert_eq!(
+        md.variable("horizon").unwrap().integer_range(),
+        (Some(1), Some(200))
+    );
+    // The reader resolves no declared type of an Enumeration: its variant has no min or max.
+    assert_eq!(
+        md.variable("mode").unwrap().variable_type,
+        VariableType::Enumeration {
+            start: Some(1),
+            declared_type: "Mode".to_owned()
+        }
+    );
+}
+
+#[test]
+fn the_variable_element_overrides_the_declared_type_attribute_by_attribute() {
+    let md = parse(RANGES).unwrap();
+    let v_low = md.variable("v_low").unwrap();
+    assert_eq!(
+        v_low.real_range(),
+        (Some(0.0), Some(3.0)),
+        "own max, declared min"
+    );
+    assert_eq!(v_low.unit(), Some("V"));
+    let v_neg = md.variable("v_neg").unwrap();
+    assert_eq!(
+        v_neg.real_range(),
+        (Some(-5.0), Some(10.0)),
+        "own min, declared max"
+    );
+    assert_eq!(v_neg.unit(), Some("mV"));
+    assert_eq!(
+        md.variable("short").unwrap().integer_range(),
+        (Some(1), Some(20))
+    );
+    assert_eq!(
+        md.variable("wide").unwrap().integer_range(),
+        (Some(i32::MIN), Some(i32::MAX)),
+        "both overridden, the whole 32-bit range"
+    );
+}
+
+/// Each case must be refused with exactly this message after the common prefix.
+fn assert_refused(cases: &[(String, &str)]) {
+    for (xml, expected) in cases {
+        let text = error_text(xml);
+        assert_eq!(
+            text,
+            format!("FMU fixture.fmu: modelDescription.xml: {expected}")
+        );
+    }
+}
+
+#[test]
+fn min_greater_than_max_is_refused() {
+    assert_refused(&[
+        (
+            ranges_with(r#"min="-1.5" max="2.5e3" start="1""#, r#"min="3" max="1""#),
+            "Real min 3.0 of variable \"gain\" is greater than its max 1.0",
+        ),
+        (
+            ranges_with(r#"min="-3" max="3" start="0""#, r#"min="4" max="3""#),
+            "Integer min 4 of variable \"n\" is greater than its max 3",
+        ),
+        (
+            ranges_with(r#"max="3" start="3""#, r#"max="-1""#),
+            "Real min 0.0 (from declaredType \"Voltage\") of variable \"v_low\" is greater than \
+             its max -1.0",
+        ),
+        (
+            ranges_with(r#"max="20" start="20""#, r#"max="0""#),
+            "Integer min 1 (from declaredType \"Count\") of variable \"short\" is greater than \
+             its max 0",
+        ),
+        (
+            ranges_with(r#"min="0.0" max="10""#, r#"min="10" max="0.0""#),
+            "Real min 10.0 of SimpleType \"Voltage\" is greater than its max 0.0",
+        ),
+        (
+            ranges_with(
+                r#"<Integer min="1" max="200"/>"#,
+                r#"<Integer min="2" max="1"/>"#,
+            ),
+            "Integer min 2 of SimpleType \"Count\" is greater than its max 1",
+        ),
+    ]);
+    // min == max is a valid (single-value) range.
+    let md = parse(&ranges_with(
+        r#"min="-1.5" max="2.5e3" start="1""#,
+        r#"min="1" max="1" start="1""#,
+    ))
+    .unwrap();
+    assert_eq!(
+        md.variable("gain").unwrap().real_range(),
+        (Some(1.0), Some(1.0))
+    );
+}
+
+#[test]
+fn a_start_value_outside_the_range_is_refused() {
+    assert_refused(&[
+        (
+            ranges_with(r#"max="2.5e3" start="1""#, r#"max="2.5e3" start="2500.5""#),
+            "Real start 2500.5 of variable \"gain\" is greater than its max 2500.0",
+        ),
+        (
+            ranges_with(r#"max="2.5e3" start="1""#, r#"max="2.5e3" start="-2""#),
+            "Real start -2.0 of variable \"gain\" is less than its min -1.5",
+        ),
+        (
+            ranges_with(
+                r#"<Real min="0" start="0"/>"#,
+                r#"<Real min="0" start="-1e-300"/>"#,
+            ),
+            "Real start -1e-300 of variable \"lower_only\" is less than its min 0.0",
+        ),
+        (
+            ranges_with(
+                r#"<Real min="0" start="0"/>"#,
+                r#"<Real min="0" start="-INF"/>"#,
+            ),
+            "Real start -inf of variable \"lower_only\" is less than its min 0.0",
+        ),
+        (
+            ranges_with(
+                r#"<Real min="0" start="0"/>"#,
+                r#"<Real min="0" start="NaN"/>"#,
+            ),
+            "Real start NaN of variable \"lower_only\" is less than its min 0.0",
+        ),
+        (
+            ranges_with(
+                r#"declaredType="Voltage" start="5""#,
+                r#"declaredType="Voltage" start="-1""#,
+            ),
+            "Real start -1.0 of variable \"v_in\" is less than its min 0.0 (from declaredType \
+             \"Voltage\")",
+        ),
+        (
+            ranges_with(
+                r#"declaredType="Voltage" start="5""#,
+                r#"declaredType="Voltage" start="11""#,
+            ),
+            "Real start 11.0 of variable \"v_in\" is greater than its max 10.0 (from declaredType \
+             \"Voltage\")",
+        ),
+        (
+            ranges_with(r#"max="3" start="3""#, r#"max="3" start="4""#),
+            "Real start 4.0 of variable \"v_low\" is greater than its max 3.0",
+        ),
+        (
+            ranges_with(r#"max="3" start="0""#, r#"max="3" start="-4""#),
+            "Integer start -4 of variable \"n\" is less than its min -3",
+        ),
+        (
+            ranges_with(
+                r#"declaredType="Count" start="10""#,
+                r#"declaredType="Count" start="0""#,
+            ),
+            "Integer start 0 of variable \"horizon\" is less than its min 1 (from declaredType \
+             \"Count\")",
+        ),
+        (
+            ranges_with(r#"max="20" start="20""#, r#"max="20" start="21""#),
+            "Integer start 21 of variable \"short\" is greater than its max 20",
+        ),
+    ]);
+}
+
+#[test]
+fn a_min_or_max_that_is_not_a_finite_number_is_refused() {
+    assert_refused(&[
+        (
+            ranges_with(r#"min="-1.5""#, r#"min="low""#),
+            "Real min of variable \"gain\" = \"low\" is not a real number",
+        ),
+        (
+            ranges_with(r#"max="2.5e3""#, r#"max="""#),
+            "Real max of variable \"gain\" = \"\" is not a real number",
+        ),
+        (
+            ranges_with(r#"max="2.5e3""#, r#"max="INF""#),
+            "Real max of variable \"gain\" = \"INF\" is not a finite real number",
+        ),
+        (
+            ranges_with(r#"min="-1.5""#, r#"min="-INF""#),
+            "Real min of variable \"gain\" = \"-INF\" is not a finite real number",
+        ),
+        (
+            ranges_with(r#"min="-1.5""#, r#"min="NaN""#),
+            "Real min of variable \"gain\" = \"NaN\" is not a finite real number",
+        ),
+        (
+            ranges_with(r#"min="-1.5""#, r#"min="1e999""#),
+            "Real min of variable \"gain\" = \"1e999\" is not a finite real number",
+        ),
+        (
+            ranges_with(r#"min="-3""#, r#"min="-3.0""#),
+            "Integer min of variable \"n\" = \"-3.0\" is not a 32-bit integer",
+        ),
+        (
+            ranges_with(r#"max="2147483647""#, r#"max="2147483648""#),
+            "Integer max of variable \"wide\" = \"2147483648\" is not a 32-bit integer",
+        ),
+        (
+            ranges_with(r#"min="0.0" max="10""#, r#"min="zero" max="10""#),
+            "Real min of SimpleType \"Voltage\" = \"zero\" is not a real number",
+        ),
+        (
+            ranges_with(r#"min="0.0" max="10""#, r#"min="0.0" max="INF""#),
+            "Real max of SimpleType \"Voltage\" = \"INF\" is not a finite real number",
+        ),
+        (
+            ranges_with(
+                r#"<Integer min="1" max="200"/>"#,
+                r#"<Integer min="one" max="200"/>"#,
+            ),
+            "Integer min of SimpleType \"Count\" = \"one\" is not a 32-bit integer",
+        ),
+    ]);
+}
+
+#[test]
+fn the_committed_model_descriptions_parse_with_their_ranges() {
+    let descriptions = [
+        (
+            "srths_structure",
+            include_str!("../../../modelDescription/srths_structure/modelDescription.xml"),
+        ),
+        (
+            "srths_damper",
+            include_str!("../../../modelDescription/srths_damper/modelDescription.xml"),
+        ),
+        (
+            "srths_controller",
+            include_str!("../../../modelDescription/srths_controller/modelDescription.xml"),
+        ),
+    ];
+    let mut parsed = HashMap::new();
+    for (name, xml) in descriptions {
+        let md = ModelDescription::parse(xml, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(md.model_identifier(), name);
+        parsed.insert(name, md);
+    }
+
+    let damper = &parsed["srths_damper"];
+    for name in [
+        "V_min", "V_max", "k_xa", "k_xb", "k_wa", "k_wb", "rho", "sigma_f",
+    ] {
+        assert_eq!(
+            damper.variable(name).unwrap().real_range(),
+            (Some(0.0), None),
+            "damper {name} has min=\"0.0\""
+        );
+    }
+    assert_eq!(damper.variable("V_max").unwrap().real_start(), Some(2.25));
+    assert_eq!(
+        damper.variable("noise_seed").unwrap().integer_range(),
+        (Some(0), None)
+    );
+    assert_eq!(
+        damper.variable("actuator.b0").unwrap().real_range(),
+        (None, None)
+    );
+
+    let controller = &parsed["srths_controller"];
+    assert_eq!(
+        controller.variable("P").unwrap().variable_type,
+        VariableType::Integer {
+            start: Some(10),
+            min: Some(1),
+            max: Some(200),
+            declared_type: None
+        }
+    );
+    assert_eq!(
+        controller.variable("command_delay").unwrap().real_range(),
+        (Some(0.0), None)
+    );
+    assert_eq!(
+        controller
+            .variable("control_interval")
+            .unwrap()
+            .real_range(),
+        (None, None)
+    );
+
+    // The structure declares no range: every variable is unbounded.
+    let structure = &parsed["srths_structure"];
+    assert!(!structure.variables.is_empty());
+    for v in &structure.variables {
+        assert_eq!(v.real_range(), (None, None), "{}", v.name);
+        assert_eq!(v.integer_range(), (None, None), "{}", v.name);
     }
 }
