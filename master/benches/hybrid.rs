@@ -9,16 +9,14 @@
 //! Environment: SRTHS_BENCH_SAMPLES (campaign runs per measurement, default 8).
 
 use common::thread_cpu;
-use srths::backend::Backend;
-use srths::campaign::{CampaignSpec, design::lhs_design, run_campaign};
-use srths::excitation::{Excitation, ExcitationSettings};
-use srths::fmu_backend::{FmuBackend, default_fmu_dir};
+use srths::campaign::{CampaignSettings, CampaignSpec, qoi_signals, run_campaign};
+use srths::excitation::Excitation;
+use srths::fmu_backend::default_fmu_dir;
 use srths::hybrid::run_hybrid;
 use srths::importer::Fmu;
-use srths::record::Record;
-use srths::run::{nominal_run, write_series_csv};
-use srths::rust_backend::RustBackend;
-use srths::wiring::{CAMPAIGN_PROBES, NOMINAL_INPUTS, RUN_PROBES, parameter_values};
+use srths::run::write_series_csv;
+use srths::study::Study;
+use srths::{BackendKind, Session};
 use std::ffi::{c_int, c_void};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -35,18 +33,37 @@ fn process_cpu() -> f64 {
     cpu_time::ProcessTime::now().as_duration().as_secs_f64()
 }
 
-/// Best (wall, thread CPU) time of a nominal run: unit instantiation and the coupled loop, as
-/// `srths run` reports it (opening the FMU files, once per worker, is outside).
-fn best_run(backend: &dyn Backend, e: &Excitation) -> (f64, f64) {
+/// The paper's study (the default) with `sets` applied, through `kind`.
+fn paper(kind: BackendKind, sets: &[&str]) -> Session {
+    let mut study = Study::default_study(&default_fmu_dir()).expect("the built-in study");
+    study
+        .apply_sets(&sets.iter().map(|s| s.to_string()).collect::<Vec<_>>())
+        .expect("settings");
+    Session::open(study, kind).unwrap_or_else(|e| {
+        panic!("{e:#}\n(the benchmark needs the FMUs: run `bash scripts/build-fmus` first)")
+    })
+}
+
+/// Best (wall, thread CPU) time of a nominal run recording what a campaign run records: unit
+/// instantiation and the coupled loop, as `srths run` reports it (opening the FMU files, once
+/// per worker, is outside).
+fn best_run(s: &Session, e: &Excitation) -> (f64, f64) {
     let accel = Arc::new(e.accel.clone());
-    let params = parameter_values(&NOMINAL_INPUTS);
+    let probes = qoi_signals(&s.system);
     (0..REPEATS)
         .map(|_| {
-            let mut factory = backend.factory().expect("unit factory");
+            let mut factory = s.backend.factory().expect("unit factory");
             let c0 = thread_cpu();
             let start = Instant::now();
-            run_hybrid(factory.as_mut(), &params, &accel, e.step, CAMPAIGN_PROBES)
-                .expect("nominal run");
+            run_hybrid(
+                factory.as_mut(),
+                &s.system.parameters,
+                &accel,
+                e.step,
+                &s.system.study.connections,
+                &probes,
+            )
+            .expect("nominal run");
             (start.elapsed().as_secs_f64(), thread_cpu() - c0)
         })
         .fold((f64::INFINITY, f64::INFINITY), |a, b| {
@@ -102,7 +119,7 @@ fn call_floor() -> (f64, f64) {
 }
 
 /// Best (wall, CPU) seconds per step of the fmpy-driven loop.
-fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<(f64, f64), String> {
+fn fmpy_seconds_per_step(short: &Session) -> Result<(f64, f64), String> {
     let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
     let python = std::env::var_os("SRTHS_PYTHON")
         .map(PathBuf::from)
@@ -112,7 +129,7 @@ fn fmpy_seconds_per_step(e_short: &Excitation) -> Result<(f64, f64), String> {
     }
     let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
     let series = dir.path().join("series.csv");
-    let out = nominal_run(&RustBackend, e_short, RUN_PROBES).map_err(|e| format!("{e:#}"))?;
+    let out = short.nominal_run().map_err(|e| format!("{e:#}"))?;
     write_series_csv(&series, &out.series).map_err(|e| format!("{e:#}"))?;
     let mut best = (f64::INFINITY, f64::INFINITY);
     for _ in 0..REPEATS.min(2) {
@@ -151,21 +168,27 @@ fn host_steal() -> f64 {
 }
 
 /// A campaign's (wall, process CPU, host steal during it) seconds, of the fastest of three.
-fn campaign_seconds(
-    backend: &dyn Backend,
-    e: &Excitation,
-    n: usize,
-    workers: usize,
-) -> (f64, f64, f64) {
+fn campaign_seconds(session: &Session, n: usize, workers: usize) -> (f64, f64, f64) {
+    let mut c = session
+        .system
+        .study
+        .campaign
+        .clone()
+        .expect("the paper's campaign");
+    (c.samples, c.seed) = (n, 1);
     (0..REPEATS)
         .map(|_| {
             let dir = tempfile::tempdir().unwrap();
-            let design = lhs_design(n, 1).unwrap();
+            let design = srths::campaign::design::design(&c);
+            let (system, backend) = (&session.system, session.backend.as_ref());
             let spec = CampaignSpec {
-                settings: serde_json::json!({ "bench": workers }),
+                settings: CampaignSettings::new(system, &session.record, backend, &design)
+                    .expect("settings"),
+                surrogate: system.study.surrogate.clone(),
+                study_source: system.study.source.clone(),
+                system,
+                record: &session.record,
                 design,
-                accel: Arc::new(e.accel.clone()),
-                step: e.step,
                 workers,
                 progress: false,
             };
@@ -185,16 +208,14 @@ fn campaign_seconds(
 }
 
 fn main() {
-    let fmus = FmuBackend::new(&default_fmu_dir()).unwrap_or_else(|e| {
-        panic!("{e:#}\n(the benchmark needs the FMUs: run `bash scripts/build-fmus` first)")
-    });
-    let record = Record::default_record();
-    let full = Excitation::new(&record, &ExcitationSettings::default()).unwrap();
+    let fmus = paper(BackendKind::Fmu, &[]);
+    let rust = paper(BackendKind::Rust, &[]);
+    let full = Excitation::new(&fmus.record, &fmus.system.excitation_for(None)).unwrap();
     let sim = full.duration();
     let steps = full.n_steps() as f64;
 
     let (t_fmu, cpu_fmu) = best_run(&fmus, &full);
-    let (t_rust, cpu_rust) = best_run(&RustBackend, &full);
+    let (t_rust, cpu_rust) = best_run(&rust, &full);
     println!(
         "hybrid master benchmark (best of {REPEATS}; {steps} steps, {sim:.2} s simulated; load average {})",
         std::fs::read_to_string("/proc/loadavg")
@@ -234,21 +255,19 @@ fn main() {
         1.0 + floor_bare / step_rust
     );
 
-    let short = Excitation::new(
-        &record,
-        &ExcitationSettings {
-            max_duration: Some(10.0),
-            tail: 0.0,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let short = paper(
+        BackendKind::Rust,
+        &["excitation.duration=10", "excitation.tail=0"],
+    );
+    let short_steps = Excitation::new(&short.record, &short.system.excitation_for(None))
+        .unwrap()
+        .n_steps();
     match fmpy_seconds_per_step(&short) {
         Ok((py, py_cpu)) => println!(
             "  fmpy-driven loop             : {:8.2} us/step wall, {:.2} CPU ({} steps); Rust master {:.2} wall, {:.2} CPU: {:.1}x faster wall, {:.1}x CPU (target >= 50x)",
             py * 1e6,
             py_cpu * 1e6,
-            short.n_steps(),
+            short_steps,
             t_fmu / steps * 1e6,
             cpu_fmu / steps * 1e6,
             py / (t_fmu / steps),
@@ -261,8 +280,8 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(8);
-    let (c1, cpu1, steal1) = campaign_seconds(&fmus, &full, n, 1);
-    let (c2, cpu2, steal2) = campaign_seconds(&fmus, &full, n, 2);
+    let (c1, cpu1, steal1) = campaign_seconds(&fmus, n, 1);
+    let (c2, cpu2, steal2) = campaign_seconds(&fmus, n, 2);
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);

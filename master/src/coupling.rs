@@ -241,8 +241,9 @@ pub(crate) mod tests {
         let accel: Vec<f64> = (0..10).map(|k| (k * k) as f64).collect();
         let units = vec![
             delay("b", 1.0),
-            Box::new(crate::substructure::GroundMotionUnit::new(std::sync::Arc::new(accel)))
-                as Box<dyn Substructure>,
+            Box::new(crate::substructure::GroundMotionUnit::new(
+                std::sync::Arc::new(accel),
+            )) as Box<dyn Substructure>,
             delay("a", 2.0),
         ];
         let conns = [
@@ -255,7 +256,10 @@ pub(crate) mod tests {
                 to: port("b", "u"),
             },
         ];
-        let probes = [probe("g", port("excitation", "a_g")), probe("b", port("b", "y"))];
+        let probes = [
+            probe("g", port("excitation", "a_g")),
+            probe("b", port("b", "y")),
+        ];
         let mut c = Coupling::new(units, &conns, &probes).unwrap();
         let s = c.run(9, 1.0).unwrap();
         assert_eq!(s.time.len(), 10);

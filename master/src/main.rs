@@ -273,7 +273,14 @@ fn run(a: &RunArgs) -> Result<()> {
     if a.plots {
         srths::plots::run_figures(&out.series, &figure_signals(&s.system), &a.out)?;
     }
-    for ((q, v), unit) in s.system.study.qois.iter().zip(&out.qois).zip(&s.system.qoi_units) {
+    for ((q, v), unit) in s
+        .system
+        .study
+        .qois
+        .iter()
+        .zip(&out.qois)
+        .zip(&s.system.qoi_units)
+    {
         println!("{:<24} {:<16} = {v:.6e} {unit}", q.label, q.column);
     }
     println!(
@@ -288,9 +295,10 @@ fn run(a: &RunArgs) -> Result<()> {
 
 fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
     let mut s = session(&a.common)?;
-    let c = s.system.study.campaign.as_mut().with_context(|| {
-        format!("study {} has no [campaign] section", s.system.study.source)
-    })?;
+    let c =
+        s.system.study.campaign.as_mut().with_context(|| {
+            format!("study {} has no [campaign] section", s.system.study.source)
+        })?;
     if let Some(n) = a.samples {
         if n == 0 {
             bail!("--samples must be at least 1");

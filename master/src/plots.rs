@@ -254,7 +254,9 @@ mod tests {
                 .collect()
         };
         let series = Series {
-            names: ["a_g_m_s2", "x1_m", "x_m_m", "f_N"].map(String::from).to_vec(),
+            names: ["a_g_m_s2", "x1_m", "x_m_m", "f_N"]
+                .map(String::from)
+                .to_vec(),
             columns: vec![wave(0.0), wave(0.1), wave(0.2), wave(0.3)],
             time,
         };

@@ -93,10 +93,13 @@ mod tests {
 
     #[test]
     fn statistics_and_windows() {
+        // 60 samples (the tracking metrics need more than 49): 3, -4, 0, 10, then zeros.
+        let mut a = vec![0.0; 60];
+        a[..4].copy_from_slice(&[3.0, -4.0, 0.0, 10.0]);
         let s = Series {
             names: vec!["a".into(), "b".into()],
-            time: vec![0.0, 1.0, 2.0, 3.0],
-            columns: vec![vec![3.0, -4.0, 0.0, 10.0], vec![3.0, -4.0, 0.0, 10.0]],
+            time: (0..60).map(f64::from).collect(),
+            columns: vec![a.clone(), a],
         };
         let qs = [
             q("m", Stat::MeanAbs, "a", None, Window::Run),
@@ -105,7 +108,7 @@ mod tests {
             q("j2", Stat::J2, "b", Some("a"), Window::Run),
         ];
         let v = evaluate(&qs, &s, 1.0, 3).unwrap();
-        assert_eq!(v[0], 17.0 / 4.0);
+        assert_eq!(v[0], 17.0 / 60.0);
         assert_eq!(v[1], 4.0);
         assert_eq!(v[2], (25.0f64 / 3.0).sqrt());
         assert_eq!(v[3], 0.0);

@@ -130,7 +130,12 @@ pub fn summary_json(
         .names
         .iter()
         .zip(&out.series.columns)
-        .map(|(n, c)| (format!("abs_{n}"), serde_json::json!(crate::qoi::peak_abs(c))))
+        .map(|(n, c)| {
+            (
+                format!("abs_{n}"),
+                serde_json::json!(crate::qoi::peak_abs(c)),
+            )
+        })
         .collect();
     let excitation = system.excitation_for(None);
     serde_json::json!({

@@ -105,7 +105,9 @@ impl<M: Model> InProcessUnit<M> {
             .md
             .variable(var)
             .map_err(|e| anyhow!("unit {}: {e}", self.name))?;
-        if !matches!(v.variable_type, VariableType::Real { .. }) || !causality.contains(&v.causality) {
+        if !matches!(v.variable_type, VariableType::Real { .. })
+            || !causality.contains(&v.causality)
+        {
             bail!(
                 "unit {}: variable {var:?} is not a Real of causality {causality:?}",
                 self.name
@@ -231,7 +233,10 @@ impl Backend for RustBackend {
         })
     }
     fn model_description(&self, unit: &str) -> Option<&ModelDescription> {
-        self.units.iter().find(|u| u.name == unit).map(|u| u.md.as_ref())
+        self.units
+            .iter()
+            .find(|u| u.name == unit)
+            .map(|u| u.md.as_ref())
     }
     fn factory(&self) -> Result<Box<dyn UnitFactory>> {
         Ok(Box::new(InProcessFactory {

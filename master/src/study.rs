@@ -577,7 +577,12 @@ fn choice<T: Copy>(loc: &Loc, what: &str, text: &str, options: &[(&str, T)]) -> 
 impl Study {
     /// The built-in paper study.
     pub fn default_study(fmu_dir: &Path) -> Result<Study> {
-        Study::parse(DEFAULT_STUDY_NAME, DEFAULT_STUDY_TEXT, Path::new("."), fmu_dir)
+        Study::parse(
+            DEFAULT_STUDY_NAME,
+            DEFAULT_STUDY_TEXT,
+            Path::new("."),
+            fmu_dir,
+        )
     }
 
     /// Reads a study file; relative paths in it are relative to its folder, and
@@ -748,7 +753,12 @@ impl Study {
             )?),
         };
         let mut drives = Vec::new();
-        for (i, d) in ex.map(|e| e.drives.as_slice()).unwrap_or(&[]).iter().enumerate() {
+        for (i, d) in ex
+            .map(|e| e.drives.as_slice())
+            .unwrap_or(&[])
+            .iter()
+            .enumerate()
+        {
             let at = loc.at(d, &format!("excitation.drives[{i}]"));
             let p = parse_port(&at, d.get_ref())?;
             if p.unit == EXCITATION {
@@ -870,7 +880,9 @@ impl Study {
                 let at = loc.at(&c.samples, "campaign.samples");
                 let samples = *c.samples.get_ref();
                 if samples < 1 {
-                    return Err(at.error(format!("the number of samples must be >= 1, got {samples}")));
+                    return Err(
+                        at.error(format!("the number of samples must be >= 1, got {samples}"))
+                    );
                 }
                 let seed = *c.seed.get_ref();
                 if seed < 0 {
@@ -879,7 +891,10 @@ impl Study {
                         .error(format!("the seed must be >= 0, got {seed}")));
                 }
                 if c.inputs.is_empty() {
-                    bail!("{}: a campaign needs at least one input", loc.section("campaign"));
+                    bail!(
+                        "{}: a campaign needs at least one input",
+                        loc.section("campaign")
+                    );
                 }
                 let mut inputs: Vec<UncertainInput> = Vec::new();
                 for (i, inp) in c.inputs.iter().enumerate() {
@@ -984,7 +999,10 @@ impl Study {
                     if !known {
                         return Err(loc
                             .at(k, &format!("surrogate.reference.total.{}", k.get_ref()))
-                            .error(format!("{:?} is not an input column of the campaign", k.get_ref())));
+                            .error(format!(
+                                "{:?} is not an input column of the campaign",
+                                k.get_ref()
+                            )));
                     }
                     total.push((k.get_ref().clone(), *v.get_ref()));
                 }
@@ -1027,7 +1045,10 @@ impl Study {
             let value = ParamValue::parse_cli(rhs);
             if port.unit == EXCITATION {
                 let x = value.as_real().ok_or_else(|| {
-                    at.error(format!("excitation.{} takes a number, got {value}", port.var))
+                    at.error(format!(
+                        "excitation.{} takes a number, got {value}",
+                        port.var
+                    ))
                 })?;
                 let e = &mut self.excitation;
                 match port.var.as_str() {
@@ -1072,7 +1093,10 @@ mod tests {
 
     #[test]
     fn ports_and_cli_values_parse() {
-        assert_eq!(Port::parse(" structure.x[1] ").unwrap(), Port::new("structure", "x[1]"));
+        assert_eq!(
+            Port::parse(" structure.x[1] ").unwrap(),
+            Port::new("structure", "x[1]")
+        );
         assert_eq!(
             Port::parse("damper.actuator.b0").unwrap(),
             Port::new("damper", "actuator.b0")
@@ -1081,8 +1105,14 @@ mod tests {
         assert_eq!(ParamValue::parse_cli("0.5"), ParamValue::Real(0.5));
         assert_eq!(ParamValue::parse_cli("3"), ParamValue::Integer(3));
         assert_eq!(ParamValue::parse_cli("true"), ParamValue::Bool(true));
-        assert_eq!(ParamValue::parse_cli("\"a b\""), ParamValue::String("a b".into()));
-        assert_eq!(ParamValue::parse_cli("file.txt"), ParamValue::String("file.txt".into()));
+        assert_eq!(
+            ParamValue::parse_cli("\"a b\""),
+            ParamValue::String("a b".into())
+        );
+        assert_eq!(
+            ParamValue::parse_cli("file.txt"),
+            ParamValue::String("file.txt".into())
+        );
     }
 
     #[test]

@@ -93,7 +93,12 @@ pub struct System {
 /// The closest names to `name` among `names`, best first (at most three).
 pub fn closest<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
     let mut scored: Vec<(f64, &str)> = names
-        .map(|n| (strsim::jaro_winkler(&name.to_lowercase(), &n.to_lowercase()), n))
+        .map(|n| {
+            (
+                strsim::jaro_winkler(&name.to_lowercase(), &n.to_lowercase()),
+                n,
+            )
+        })
         .filter(|(s, _)| *s >= 0.7)
         .collect();
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -158,7 +163,13 @@ impl<'a> Resolver<'a> {
                 let hint = if near.is_empty() {
                     format!("it has {} variables", md.variables.len())
                 } else {
-                    format!("closest: {}", near.iter().map(|n| format!("{n:?}")).collect::<Vec<_>>().join(", "))
+                    format!(
+                        "closest: {}",
+                        near.iter()
+                            .map(|n| format!("{n:?}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
                 };
                 self.errors.push(format!(
                     "{at}: unit {} has no variable {:?} ({hint})",
@@ -169,14 +180,24 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    fn expect(&mut self, at: &Loc, port: &Port, v: &Variable, allowed: &[Causality], role: &str) -> bool {
+    fn expect(
+        &mut self,
+        at: &Loc,
+        port: &Port,
+        v: &Variable,
+        allowed: &[Causality],
+        role: &str,
+    ) -> bool {
         if allowed.contains(&v.causality) {
             return true;
         }
         let names: Vec<&str> = allowed.iter().map(|c| causality_name(*c)).collect();
         self.errors.push(format!(
             "{at}: {port} is {} {}, but {role} must be {}",
-            if matches!(v.causality, Causality::Input | Causality::Output | Causality::Independent) {
+            if matches!(
+                v.causality,
+                Causality::Input | Causality::Output | Causality::Independent
+            ) {
                 "an"
             } else {
                 "a"
@@ -198,21 +219,28 @@ impl<'a> Resolver<'a> {
         false
     }
 
-    fn typed(&mut self, at: &Loc, port: &Port, v: &Variable, value: &ParamValue) -> Option<TypedValue> {
+    fn typed(
+        &mut self,
+        at: &Loc,
+        port: &Port,
+        v: &Variable,
+        value: &ParamValue,
+    ) -> Option<TypedValue> {
         let bad = |want: &str| format!("{at}: {port} is {want}, got {value}");
         let out = match (&v.variable_type, value) {
             (VariableType::Real { .. }, _) if value.as_real().is_some() => {
                 TypedValue::Real(value.as_real().expect("a number"))
             }
-            (VariableType::Integer { .. } | VariableType::Enumeration { .. }, ParamValue::Integer(i)) => {
-                match i32::try_from(*i) {
-                    Ok(i) => TypedValue::Integer(i),
-                    Err(_) => {
-                        self.errors.push(bad("an Integer (32 bits)"));
-                        return None;
-                    }
+            (
+                VariableType::Integer { .. } | VariableType::Enumeration { .. },
+                ParamValue::Integer(i),
+            ) => match i32::try_from(*i) {
+                Ok(i) => TypedValue::Integer(i),
+                Err(_) => {
+                    self.errors.push(bad("an Integer (32 bits)"));
+                    return None;
                 }
-            }
+            },
             (VariableType::Boolean { .. }, ParamValue::Bool(b)) => TypedValue::Boolean(*b),
             (VariableType::String { .. }, ParamValue::String(s)) => TypedValue::String(s.clone()),
             (t, _) => {
@@ -298,7 +326,13 @@ impl System {
                 let Some((_, v)) = r.variable(&p.at, &port) else {
                     continue;
                 };
-                if !r.expect(&p.at, &port, v, &[Causality::Parameter], "a parameter set by the study") {
+                if !r.expect(
+                    &p.at,
+                    &port,
+                    v,
+                    &[Causality::Parameter],
+                    "a parameter set by the study",
+                ) {
                     continue;
                 }
                 if let Some(value) = r.typed(&p.at, &port, v, &p.value) {
@@ -324,7 +358,13 @@ impl System {
                     ));
                 }
             } else if let Some((_, v)) = r.variable(at, from) {
-                if r.expect(at, from, v, &[Causality::Output], "the source of a connection") {
+                if r.expect(
+                    at,
+                    from,
+                    v,
+                    &[Causality::Output],
+                    "the source of a connection",
+                ) {
                     r.expect_real(at, from, v, "a connected variable");
                 }
             }
@@ -333,20 +373,29 @@ impl System {
                 continue;
             }
             if let Some((_, v)) = r.variable(at, to) {
-                if r.expect(at, to, v, &[Causality::Input], "the destination of a connection") {
+                if r.expect(
+                    at,
+                    to,
+                    v,
+                    &[Causality::Input],
+                    "the destination of a connection",
+                ) {
                     r.expect_real(at, to, v, "a connected variable");
                 }
             }
             if let Some((_, first)) = fed.iter().find(|(p, _)| p == to) {
-                r.errors.push(format!(
-                    "{at}: input {to} is fed twice (first at {first})"
-                ));
+                r.errors
+                    .push(format!("{at}: input {to} is fed twice (first at {first})"));
             } else {
                 fed.push((to.clone(), at));
             }
         }
         for (u, spec) in study.units.iter().enumerate() {
-            for v in r.mds[u].variables.iter().filter(|v| v.causality == Causality::Input) {
+            for v in r.mds[u]
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Input)
+            {
                 let port = Port::new(&spec.name, &v.name);
                 if !fed.iter().any(|(p, _)| *p == port) {
                     r.errors.push(format!(
@@ -367,7 +416,13 @@ impl System {
                     ));
                 }
             } else if let Some((_, v)) = r.variable(at, port) {
-                if r.expect(at, port, v, &[Causality::Output, Causality::CalculatedParameter], "a recorded signal") {
+                if r.expect(
+                    at,
+                    port,
+                    v,
+                    &[Causality::Output, Causality::CalculatedParameter],
+                    "a recorded signal",
+                ) {
                     r.expect_real(at, port, v, "a recorded signal");
                 }
             }
@@ -402,7 +457,8 @@ impl System {
         for spec in study.campaign.iter().flat_map(|c| &c.inputs) {
             let (at, port, d) = (&spec.at, &spec.target, &spec.distribution);
             if port.unit == EXCITATION {
-                let (which, unit, lo) = excitation_parameter(&port.var).expect("checked by the study");
+                let (which, unit, lo) =
+                    excitation_parameter(&port.var).expect("checked by the study");
                 r.support(at, port, d, Some(lo), None, &mut warnings);
                 let e = &study.excitation;
                 let nominal = match which {
@@ -414,7 +470,10 @@ impl System {
                     spec: spec.clone(),
                     target: InputTarget::Excitation(which),
                     unit: unit.into(),
-                    label: spec.label.clone().unwrap_or_else(|| format!("excitation {}", port.var)),
+                    label: spec
+                        .label
+                        .clone()
+                        .unwrap_or_else(|| format!("excitation {}", port.var)),
                     nominal,
                 });
                 continue;
@@ -543,8 +602,14 @@ impl System {
             },
             e.intensity,
             e.tail,
-            e.duration.map(|d| format!(", first {d} s")).unwrap_or_default(),
-            e.drives.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+            e.duration
+                .map(|d| format!(", first {d} s"))
+                .unwrap_or_default(),
+            e.drives
+                .iter()
+                .map(|p| p.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         let _ = writeln!(t, "\nsignals:");
         for sig in &s.signals {

@@ -1,33 +1,39 @@
 //! Campaign bookkeeping end to end through the FMUs: determinism, failure isolation, and resume
 //! after SIGKILL. Needs the FMUs: `bash scripts/build-fmus` (or `$SRTHS_FMU_DIR`).
 
-use srths::campaign::{CampaignSpec, design::lhs_design, run_campaign};
-use srths::excitation::{Excitation, ExcitationSettings};
-use srths::fmu_backend::{FmuBackend, default_fmu_dir};
-use srths::record::Record;
+use srths::campaign::{CampaignSettings, CampaignSpec, run_campaign};
+use srths::fmu_backend::default_fmu_dir;
+use srths::study::Study;
+use srths::{BackendKind, Session};
 use std::path::Path;
 use std::process::{Command, Stdio};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-fn fmus() -> FmuBackend {
-    FmuBackend::new(&default_fmu_dir()).unwrap_or_else(|e| {
+/// The paper's study on 2 s of the record plus 0.5 s of tail, through the FMUs, with `seed`.
+fn session(seed: u64) -> Session {
+    let mut study = Study::default_study(&default_fmu_dir()).unwrap();
+    study
+        .apply_sets(&["excitation.duration=2".into(), "excitation.tail=0.5".into()])
+        .unwrap();
+    study.campaign.as_mut().unwrap().seed = seed;
+    study.campaign.as_mut().unwrap().samples = 4;
+    Session::open(study, BackendKind::Fmu).unwrap_or_else(|e| {
         panic!("{e:#}\n(these tests need the FMUs: run `bash scripts/build-fmus` first)")
     })
 }
 
-fn spec(design: Vec<[f64; 6]>, workers: usize) -> CampaignSpec {
-    let s = ExcitationSettings {
-        max_duration: Some(2.0),
-        tail: 0.5,
-        ..Default::default()
-    };
-    let e = Excitation::new(&Record::default_record(), &s).unwrap();
+fn design(s: &Session) -> Vec<Vec<f64>> {
+    srths::campaign::design::design(s.system.study.campaign.as_ref().unwrap())
+}
+
+fn spec(s: &Session, design: Vec<Vec<f64>>, workers: usize) -> CampaignSpec<'_> {
     CampaignSpec {
-        settings: serde_json::json!({ "test": "campaign", "design": srths::campaign::design_sha256(&design) }),
+        settings: CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design).unwrap(),
+        surrogate: s.system.study.surrogate.clone(),
+        study_source: s.system.study.source.clone(),
+        system: &s.system,
+        record: &s.record,
         design,
-        accel: Arc::new(e.accel),
-        step: e.step,
         workers,
         progress: false,
     }
@@ -43,12 +49,12 @@ fn rows(path: &Path) -> Vec<csv::StringRecord> {
 
 #[test]
 fn same_seed_gives_identical_results_on_one_or_two_workers() {
-    let backend = fmus();
+    let s = session(11);
+    let backend = s.backend.as_ref();
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    let design = lhs_design(4, 11).unwrap();
-    let sa = run_campaign(&backend, &spec(design.clone(), 2), &a).unwrap();
-    let sb = run_campaign(&backend, &spec(design, 1), &b).unwrap();
+    let sa = run_campaign(backend, &spec(&s, design(&s), 2), &a).unwrap();
+    let sb = run_campaign(backend, &spec(&s, design(&s), 1), &b).unwrap();
     assert_eq!((sa.n_ok, sa.n_failed, sb.n_ok), (4, 0, 4));
     let fa = std::fs::read(a.join("results.csv")).unwrap();
     assert_eq!(fa, std::fs::read(b.join("results.csv")).unwrap());
@@ -61,21 +67,31 @@ fn same_seed_gives_identical_results_on_one_or_two_workers() {
     }
     assert_ne!(&r[0][7], &r[1][7]);
     // Resuming a finished campaign runs nothing and keeps the file.
-    let again = run_campaign(&backend, &spec(lhs_design(4, 11).unwrap(), 2), &a).unwrap();
+    let again = run_campaign(backend, &spec(&s, design(&s), 2), &a).unwrap();
     assert_eq!(again.resumed, 4);
     assert_eq!(fa, std::fs::read(a.join("results.csv")).unwrap());
-    // Another design in the same folder is refused.
-    let e = run_campaign(&backend, &spec(lhs_design(4, 12).unwrap(), 2), &a).unwrap_err();
-    assert!(format!("{e:#}").contains("other settings"), "{e:#}");
+    // Another design in the same folder is refused, naming what changed.
+    let other = session(12);
+    let e = run_campaign(other.backend.as_ref(), &spec(&other, design(&other), 2), &a).unwrap_err();
+    let e = format!("{e:#}");
+    assert!(
+        e.contains("other settings") && e.contains("seed: recorded 11, requested 12"),
+        "{e}"
+    );
 }
 
 #[test]
 fn an_invalid_sample_fails_alone() {
-    let backend = fmus();
+    let session = session(5);
     let dir = tempfile::tempdir().unwrap();
-    let mut design = lhs_design(4, 5).unwrap();
+    let mut design = design(&session);
     design[1][1] = -0.635; // L_c < 0: the structure FMU must refuse it.
-    let s = run_campaign(&backend, &spec(design, 2), dir.path()).unwrap();
+    let s = run_campaign(
+        session.backend.as_ref(),
+        &spec(&session, design, 2),
+        dir.path(),
+    )
+    .unwrap();
     assert_eq!((s.n_ok, s.n_failed), (3, 1));
     let r = rows(&dir.path().join("results.csv"));
     assert_eq!(&r[1][12], "failed");

@@ -145,7 +145,10 @@ impl CampaignSettings {
             .collect();
         let results_columns = results_file::header(
             &inputs.iter().map(|i| i.column.clone()).collect::<Vec<_>>(),
-            &qois.iter().map(|q| q.spec.column.clone()).collect::<Vec<_>>(),
+            &qois
+                .iter()
+                .map(|q| q.spec.column.clone())
+                .collect::<Vec<_>>(),
         );
         Ok(CampaignSettings {
             title: s.title.clone(),
@@ -183,21 +186,38 @@ impl CampaignSettings {
             }),
             excitation: system.excitation_for(None),
             backend: backend.describe(),
-            versions: BTreeMap::from([("srths".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
+            versions: BTreeMap::from([(
+                "srths".to_string(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            )]),
             results_columns,
         })
     }
 }
 
 /// The differences between two JSON values, as `path: recorded X, requested Y` lines.
-pub fn json_differences(path: &str, old: &serde_json::Value, new: &serde_json::Value, out: &mut Vec<String>) {
+pub fn json_differences(
+    path: &str,
+    old: &serde_json::Value,
+    new: &serde_json::Value,
+    out: &mut Vec<String>,
+) {
     use serde_json::Value;
     match (old, new) {
         (Value::Object(a), Value::Object(b)) => {
             let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
             for k in keys {
-                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
-                json_differences(&p, a.get(k).unwrap_or(&Value::Null), b.get(k).unwrap_or(&Value::Null), out);
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                json_differences(
+                    &p,
+                    a.get(k).unwrap_or(&Value::Null),
+                    b.get(k).unwrap_or(&Value::Null),
+                    out,
+                );
             }
         }
         (Value::Array(a), Value::Array(b)) if a.len() == b.len() => {
@@ -289,7 +309,12 @@ fn run_sample(
         &system.study.connections,
         probes,
     )?;
-    crate::qoi::evaluate(&system.study.qois, &series, system.study.step, *record_samples)
+    crate::qoi::evaluate(
+        &system.study.qois,
+        &series,
+        system.study.step,
+        *record_samples,
+    )
 }
 
 fn read_json(json: &Path) -> Result<Option<serde_json::Value>> {
@@ -423,11 +448,11 @@ pub fn run_campaign(
                         break;
                     };
                     let inputs = spec.design[s].clone();
-                    let outcome =
-                        match run_sample(factory.as_mut(), spec, shared, probes, &inputs) {
-                            Ok(q) => Outcome::Ok(q),
-                            Err(e) => Outcome::Failed(format!("{e:#}")),
-                        };
+                    let outcome = match run_sample(factory.as_mut(), spec, shared, probes, &inputs)
+                    {
+                        Ok(q) => Outcome::Ok(q),
+                        Err(e) => Outcome::Failed(format!("{e:#}")),
+                    };
                     if tx
                         .send(ResultRow {
                             sample: s,

@@ -313,7 +313,10 @@ mod tests {
         other[1][0] += 1e-9;
         let e = ResultsFile::open(&p, &h, &other).err().unwrap().to_string();
         assert!(e.contains("line 2") && e.contains("sample 1"), "{e}");
-        let e = ResultsFile::open(&p, &h, &d[..1]).err().unwrap().to_string();
+        let e = ResultsFile::open(&p, &h, &d[..1])
+            .err()
+            .unwrap()
+            .to_string();
         assert!(e.contains("outside"), "{e}");
         std::fs::write(&p, "a,b\n").unwrap();
         let e = ResultsFile::open(&p, &h, &d).err().unwrap().to_string();

@@ -23,7 +23,10 @@ pub struct SurrogateSetup {
     pub reference: Option<(String, Vec<(String, f64)>)>,
 }
 
-fn from_settings(settings: &CampaignSettings, surrogate: &SurrogateStudy) -> Result<SurrogateSetup> {
+fn from_settings(
+    settings: &CampaignSettings,
+    surrogate: &SurrogateStudy,
+) -> Result<SurrogateSetup> {
     let marginals = settings
         .inputs
         .iter()
@@ -40,7 +43,9 @@ fn from_settings(settings: &CampaignSettings, surrogate: &SurrogateStudy) -> Res
             .qois
             .iter()
             .find(|q| &q.spec.column == column)
-            .with_context(|| format!("the surrogate QoI {column:?} is not a QoI of the campaign"))?;
+            .with_context(|| {
+                format!("the surrogate QoI {column:?} is not a QoI of the campaign")
+            })?;
         qois.push(QoiSpec {
             column: q.spec.column.clone(),
             unit: q.unit.clone(),
@@ -123,7 +128,10 @@ mod tests {
         assert_eq!(s.inputs.marginals[1].label, "column length");
         let q: Vec<&str> = s.qois.iter().map(|q| q.column.as_str()).collect();
         assert_eq!(q, ["qoi_mean_abs_x1", "qoi_mean_abs_f"]);
-        assert_eq!((s.qois[0].unit.as_str(), s.qois[1].unit.as_str()), ("m", "N"));
+        assert_eq!(
+            (s.qois[0].unit.as_str(), s.qois[1].unit.as_str()),
+            ("m", "N")
+        );
         assert_eq!((s.seed, s.train_fraction), (2024, 0.8));
     }
 }
