@@ -272,7 +272,7 @@ impl fmt::Display for ParamValue {
         match self {
             ParamValue::Bool(b) => write!(f, "{b}"),
             ParamValue::Integer(i) => write!(f, "{i}"),
-            ParamValue::Real(x) => write!(f, "{x}"),
+            ParamValue::Real(x) => write!(f, "{x:?}"),
             ParamValue::String(s) => write!(f, "{s:?}"),
         }
     }

@@ -85,6 +85,9 @@ pub struct System {
     pub inputs: Vec<ResolvedInput>,
     /// The unit of each QoI, in study order.
     pub qoi_units: Vec<String>,
+    /// Every parameter of every unit as it will be set: (unit.parameter, value, unit, declared
+    /// range, "study", "--set" or "start value"), for `srths study check`.
+    pub parameter_table: Vec<[String; 5]>,
     /// Things that are allowed but worth saying (a normal distribution on a bounded
     /// parameter, say).
     pub warnings: Vec<String>,
@@ -129,6 +132,33 @@ fn range_text(lo: Option<f64>, hi: Option<f64>) -> String {
     let lo = lo.map(|x| x.to_string()).unwrap_or_else(|| "-inf".into());
     let hi = hi.map(|x| x.to_string()).unwrap_or_else(|| "inf".into());
     format!("[{lo}, {hi}]")
+}
+
+/// A start value as text.
+fn start_text(v: &Variable) -> String {
+    match &v.variable_type {
+        VariableType::Real { start, .. } => start.map(|x| format!("{x:?}")),
+        VariableType::Integer { start, .. } | VariableType::Enumeration { start, .. } => {
+            start.map(|x| x.to_string())
+        }
+        VariableType::Boolean { start, .. } => start.map(|x| x.to_string()),
+        VariableType::String { start, .. } => start.as_ref().map(|x| format!("{x:?}")),
+    }
+    .unwrap_or_else(|| "(none)".into())
+}
+
+/// `lognormal(mean 0.762, std 0.1524)`.
+pub fn distribution_text(d: &Distribution) -> String {
+    let v = serde_json::to_value(d).unwrap_or_default();
+    let kind = v["kind"].as_str().unwrap_or("?").to_string();
+    let args: Vec<String> = v
+        .as_object()
+        .into_iter()
+        .flatten()
+        .filter(|(k, _)| k.as_str() != "kind")
+        .map(|(k, x)| format!("{k} {x}"))
+        .collect();
+    format!("{kind}({})", args.join(", "))
 }
 
 /// The excitation's own variables, as a unit would declare them.
@@ -514,6 +544,29 @@ impl System {
         if !r.errors.is_empty() {
             return Err(anyhow!("{}", r.errors.join("\n")));
         }
+        let mut parameter_table = Vec::new();
+        for (u, spec) in study.units.iter().enumerate() {
+            for v in r.mds[u].variables.iter().filter(|v| v.causality == Causality::Parameter) {
+                let set = spec.parameters.iter().rev().find(|p| p.var == v.name);
+                let value = match set {
+                    Some(p) => p.value.to_string(),
+                    None => start_text(v),
+                };
+                let source = match set {
+                    Some(p) if p.at.to_string().starts_with("--set") => "--set",
+                    Some(_) => "study",
+                    None => "start value",
+                };
+                let (lo, hi) = declared_range(v);
+                parameter_table.push([
+                    format!("{}.{}", spec.name, v.name),
+                    value,
+                    v.unit().unwrap_or("").to_string(),
+                    if lo.is_some() || hi.is_some() { range_text(lo, hi) } else { String::new() },
+                    source.to_string(),
+                ]);
+            }
+        }
         let units = study.units.iter().map(|u| u.name.clone()).collect();
         Ok(System {
             study,
@@ -521,6 +574,7 @@ impl System {
             parameters,
             inputs,
             qoi_units,
+            parameter_table,
             warnings,
         })
     }
@@ -583,14 +637,9 @@ impl System {
         for c in &s.connections {
             let _ = writeln!(t, "  {:<28} -> {}", c.from.to_string(), c.to);
         }
-        let _ = writeln!(t, "\nparameters set:");
-        if s.units.iter().all(|u| u.parameters.is_empty()) {
-            let _ = writeln!(t, "  (none: every unit at its start values)");
-        }
-        for u in &s.units {
-            for p in &u.parameters {
-                let _ = writeln!(t, "  {:<28} = {}", format!("{}.{}", u.name, p.var), p.value);
-            }
+        let _ = writeln!(t, "\nparameters:");
+        for [name, value, unit, range, source] in &self.parameter_table {
+            let _ = writeln!(t, "  {name:<36} = {value:<20} {unit:<10} {range:<12} {source}");
         }
         let e = &s.excitation;
         let _ = writeln!(
@@ -636,16 +685,21 @@ impl System {
         if let Some(c) = &s.campaign {
             let _ = writeln!(
                 t,
-                "\ncampaign: {} samples, {:?} design, seed {}; inputs:",
-                c.samples, c.design, c.seed
+                "\ncampaign: {} samples, {} design, seed {}; inputs:",
+                c.samples,
+                match c.design {
+                    crate::study::Design::Lhs => "Latin Hypercube",
+                    crate::study::Design::MonteCarlo => "Monte Carlo",
+                },
+                c.seed
             );
             for i in &self.inputs {
                 let _ = writeln!(
                     t,
-                    "  {:<8} {:<24} {:<60} [{}] nominal {}",
+                    "  {:<8} {:<24} {:<48} [{}] nominal {}",
                     i.spec.column,
                     i.spec.target.to_string(),
-                    serde_json::to_string(&i.spec.distribution).unwrap_or_default(),
+                    distribution_text(&i.spec.distribution),
                     i.unit,
                     i.nominal
                 );

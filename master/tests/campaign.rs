@@ -201,3 +201,27 @@ fn a_campaign_killed_with_sigkill_resumes_to_the_identical_file() {
     assert!(json["status"]["resumed_samples"].as_u64().unwrap() >= 3);
     assert_eq!(json["settings"]["seed"], 3);
 }
+
+#[test]
+fn resuming_with_a_changed_study_is_refused_naming_what_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c");
+    let args = ["--samples", "2", "--duration", "1", "--tail", "0.1", "--quiet"];
+    assert!(srths(&args, &out).status().unwrap().success());
+    let before = std::fs::read(out.join("results.csv")).unwrap();
+    let o = srths(&args, &out)
+        .args(["--set", "damper.V_max=2", "--intensity", "0.5"])
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("holds a campaign with other settings")
+            && err.contains("excitation.intensity: recorded 0.4, requested 0.5")
+            && err.contains("units[1].parameters.V_max: recorded null, requested 2"),
+        "{err}"
+    );
+    // Nothing of the finished campaign is lost.
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
+}
