@@ -55,7 +55,7 @@ fn main() -> Result<(), String> {
     let n_eval = 1_000_000;
     let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
     let prob = serde_json::json!({
-        "inputs": srths_uq::CAMPAIGN_INPUTS.iter().map(|c| serde_json::json!({"kind": "lognormal", "mean": c.mean, "std": c.std})).collect::<Vec<_>>(),
+        "inputs": f.inputs.marginals.iter().map(|m| serde_json::to_value(m.distribution).expect("json")).collect::<Vec<_>>(),
         "train_x": xt, "train_y": yt, "valid_x": xv, "valid_y": yv,
         "pce_degrees": [1, 2, 3, 4, 5, 6], "q_norm": 1.0, "kriging": true,
         "eval_points": n_eval, "eval_seed": 1,

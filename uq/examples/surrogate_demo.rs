@@ -1,7 +1,9 @@
 //! End-to-end run of `srths surrogate` on a synthetic 200-run campaign:
 //! `cargo run --release -p srths-uq --example surrogate_demo -- [out_dir] [results.csv]`.
-//! Without a results file, one is generated from the analytic stand-ins of `synthetic`.
+//! Without a results file, one is generated from the analytic stand-ins of `synthetic`. The
+//! campaign is the paper's (the fixture `synthetic::paper_table1_inputs` and `paper_qois`).
 
+use srths_uq::synthetic::{paper_qois, paper_reference_totals, paper_table1_inputs};
 use srths_uq::{SurrogateArgs, surrogate_command};
 use std::path::PathBuf;
 
@@ -18,7 +20,11 @@ fn main() {
         }
     };
     let t = std::time::Instant::now();
-    match surrogate_command(&SurrogateArgs::new(csv, out)) {
+    let args = SurrogateArgs {
+        reference_totals: Some(paper_reference_totals()),
+        ..SurrogateArgs::new(csv, out, paper_table1_inputs(), paper_qois())
+    };
+    match surrogate_command(&args) {
         Ok(_) => eprintln!("done in {:.1} s", t.elapsed().as_secs_f64()),
         Err(e) => {
             eprintln!("error: {e}");

@@ -1,12 +1,14 @@
 //! `srths surrogate`: from a campaign's results file to validation errors, moments, Sobol'
-//! indices, densities and the paper's Figures 8 to 10 (MODEL.md sections 7 and 8).
+//! indices, densities and the paper's Figures 8 to 10 (MODEL.md sections 7 and 8), for any
+//! campaign: the inputs (names, distributions, units, labels) and the QoIs (columns, units,
+//! labels) are arguments, read by the caller from the study file.
 
-use crate::input::{Inputs, campaign_inputs};
+use crate::input::{Inputs, Marginal};
 use crate::kde::{Density, kde};
 use crate::kriging::{Kriging, KrigingOptions};
 use crate::pce::{Pce, PceOptions, SobolIndices};
 use crate::plots::{DensityPanel, Histogram, SobolBars};
-use crate::results::{CampaignResults, INPUT_COLUMNS, QOI_COLUMNS, read_results};
+use crate::results::{CampaignResults, QoiSpec, check_columns, read_results};
 use crate::sobol_mc::{SobolMc, SobolMcOptions, sobol_indices};
 use crate::validation::{relative_error, split_indices, take};
 use serde::Serialize;
@@ -20,6 +22,16 @@ pub struct SurrogateArgs {
     pub results: PathBuf,
     /// Output directory (created if missing) for the JSON report and the figures.
     pub out_dir: PathBuf,
+    /// The campaign's uncertain inputs: their results columns (by name), distributions (the
+    /// isoprobabilistic maps of the PCE and the samples of the densities and Monte Carlo
+    /// Sobol' indices), units and labels.
+    pub inputs: Inputs,
+    /// The QoIs to fit, one surrogate pair each, in this order.
+    pub qois: Vec<QoiSpec>,
+    /// Total Sobol' indices to compare with, as (label, [(input name, total index in [0, 1])]),
+    /// e.g. ("paper (both QoIs)", [("L_c", 0.8513), ("M", 0.1376)]); printed in the summary
+    /// and carried by the report. None: no comparison.
+    pub reference_totals: Option<(String, Vec<(String, f64)>)>,
     /// Seed of the train/validation split, the Kriging optimiser, the density samples and the
     /// Monte Carlo Sobol' estimation (each derived from it by a fixed offset).
     pub seed: u64,
@@ -40,11 +52,15 @@ pub struct SurrogateArgs {
 }
 
 impl SurrogateArgs {
-    /// Defaults of MODEL.md section 7 for a results file and an output directory.
-    pub fn new(results: PathBuf, out_dir: PathBuf) -> Self {
+    /// Defaults of MODEL.md section 7 for a results file, an output directory and the
+    /// campaign's inputs and QoIs (no reference indices).
+    pub fn new(results: PathBuf, out_dir: PathBuf, inputs: Inputs, qois: Vec<QoiSpec>) -> Self {
         SurrogateArgs {
             results,
             out_dir,
+            inputs,
+            qois,
+            reference_totals: None,
             seed: 2024,
             train_fraction: 0.8,
             density_samples: 1_000_000,
@@ -111,8 +127,12 @@ fn moments(v: &[f64]) -> Moments {
 /// Report of one QoI.
 #[derive(Debug, Clone, Serialize)]
 pub struct QoiReport {
+    /// Results column of the QoI.
     pub name: String,
+    /// Its SI unit.
     pub unit: String,
+    /// Its human-readable meaning (may be empty).
+    pub label: String,
     /// Moments of the ok runs.
     pub runs: Moments,
     pub pce: PceReport,
@@ -121,7 +141,8 @@ pub struct QoiReport {
     pub chosen: String,
     /// Moments of the chosen surrogate over the density samples.
     pub surrogate_moments: Moments,
-    /// Total Sobol' indices of the chosen surrogate (PCE: analytic; Kriging: Monte Carlo).
+    /// Total Sobol' indices of the chosen surrogate (PCE: analytic; Kriging: Monte Carlo), in
+    /// the order of the inputs.
     pub total_indices: Vec<f64>,
     /// Density of the chosen surrogate's samples.
     pub density: Density,
@@ -138,12 +159,24 @@ pub struct SurrogateReport {
     pub validation_runs: usize,
     pub seed: u64,
     pub density_samples: usize,
+    /// Names of the inputs, in the order of every per-input vector of the report.
     pub inputs: Vec<String>,
+    /// The inputs in full: name, distribution, unit, label.
+    pub marginals: Vec<Marginal>,
     pub qois: Vec<QoiReport>,
-    /// The paper's total indices (both QoIs alike): L_c 85.13 %, M 13.76 %.
-    pub paper_total_indices: Vec<(String, f64)>,
+    /// The reference total indices of [`SurrogateArgs::reference_totals`], if any.
+    pub reference_totals: Option<ReferenceTotals>,
     pub figures: Vec<String>,
     pub json: String,
+}
+
+/// Total Sobol' indices to compare with (e.g. a paper's).
+#[derive(Debug, Clone, Serialize)]
+pub struct ReferenceTotals {
+    /// Where they come from ("paper (both QoIs)").
+    pub label: String,
+    /// (input name, total index in [0, 1]).
+    pub total_indices: Vec<(String, f64)>,
 }
 
 impl SurrogateReport {
@@ -159,8 +192,13 @@ impl SurrogateReport {
             self.seed
         );
         for q in &self.qois {
+            let label = if q.label.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", q.label)
+            };
             s += &format!(
-                "\n{} [{}]: runs mean {:.4e} std {:.4e}\n  PCE: validation error {:.3e}, corrected LOO {:.3e}, degree {}, q {}, {} terms\n  Kriging ({}): validation error {:.3e}, LOO {:.3e}, log-likelihood {:.3}\n  chosen: {} (surrogate mean {:.4e}, std {:.4e}; KDE bandwidth {:.3e})\n",
+                "\n{}{label} [{}]: runs mean {:.4e} std {:.4e}\n  PCE: validation error {:.3e}, corrected LOO {:.3e}, degree {}, q {}, {} terms\n  Kriging ({}): validation error {:.3e}, LOO {:.3e}, log-likelihood {:.3}\n  chosen: {} (surrogate mean {:.4e}, std {:.4e}; KDE bandwidth {:.3e})\n",
                 q.name,
                 q.unit,
                 q.runs.mean,
@@ -197,7 +235,14 @@ impl SurrogateReport {
                 );
             }
         }
-        s += "\npaper (both QoIs): L_c 85.13 %, M 13.76 %, the rest small\n";
+        if let Some(r) = &self.reference_totals {
+            let list: Vec<String> = r
+                .total_indices
+                .iter()
+                .map(|(n, v)| format!("{n} {:.2} %", 100.0 * v))
+                .collect();
+            s += &format!("\n{}: {}\n", r.label, list.join(", "));
+        }
         s += &format!("wrote {}\n", self.json);
         for f in &self.figures {
             s += &format!("wrote {f}\n");
@@ -214,7 +259,8 @@ fn fit_qoi(
     valid: &[usize],
     args: &SurrogateArgs,
 ) -> Result<(QoiReport, Vec<f64>, Vec<f64>), String> {
-    let name = QOI_COLUMNS[q];
+    let spec = &args.qois[q];
+    let name = spec.column.as_str();
     let ctx = |e: String| format!("{name}: {e}");
     let xt = take(&res.x, train);
     let yt = take(&res.y[q], train);
@@ -263,7 +309,8 @@ fn fit_qoi(
     };
     let rep = QoiReport {
         name: name.to_string(),
-        unit: if q == 0 { "m" } else { "N" }.to_string(),
+        unit: spec.unit.clone(),
+        label: spec.label.clone(),
         runs: moments(&res.y[q]),
         pce: PceReport {
             validation_error: pce_err,
@@ -298,10 +345,35 @@ fn fit_qoi(
     Ok((rep, y_pce, y_kr))
 }
 
-/// Runs `srths surrogate`: reads the campaign results, fits both surrogates for both QoIs on
-/// the seeded 80 % training split, validates them on the other 20 %, picks the better one per
-/// QoI, computes moments, Sobol' indices and densities from `density_samples` surrogate
-/// samples, writes `surrogate_report.json` and Figures 8-10 (PNG and SVG) to `out_dir`.
+/// Checks the reference indices: finite, each naming one of the inputs.
+fn check_reference(args: &SurrogateArgs) -> Result<Option<ReferenceTotals>, String> {
+    let Some((label, totals)) = &args.reference_totals else {
+        return Ok(None);
+    };
+    let names = args.inputs.names();
+    for (n, v) in totals {
+        if !names.contains(n) {
+            return Err(format!(
+                "surrogate: reference_totals ({label}): `{n}` is not one of the inputs {names:?}"
+            ));
+        }
+        if !v.is_finite() {
+            return Err(format!(
+                "surrogate: reference_totals ({label}): the index of `{n}` is {v}, not finite"
+            ));
+        }
+    }
+    Ok(Some(ReferenceTotals {
+        label: label.clone(),
+        total_indices: totals.clone(),
+    }))
+}
+
+/// Runs `srths surrogate`: reads the campaign results (the columns of `args.inputs` and
+/// `args.qois`), fits both surrogates for every QoI on the seeded 80 % training split,
+/// validates them on the other 20 %, picks the better one per QoI, computes moments, Sobol'
+/// indices and densities from `density_samples` surrogate samples, writes
+/// `surrogate_report.json` and Figures 8-10 (PNG and SVG) to `out_dir`.
 pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String> {
     if !(args.train_fraction > 0.0 && args.train_fraction < 1.0) {
         return Err(format!(
@@ -315,8 +387,10 @@ pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String
             args.density_samples
         ));
     }
-    let res = read_results(&args.results)?;
-    let inputs = campaign_inputs();
+    check_columns(&args.inputs, &args.qois).map_err(|e| format!("surrogate: {e}"))?;
+    let reference_totals = check_reference(args)?;
+    let inputs = &args.inputs;
+    let res = read_results(&args.results, inputs, &args.qois)?;
     let n = res.x.len();
     let (train, valid) = split_indices(n, args.train_fraction, args.seed);
     if valid.len() < 5 {
@@ -329,14 +403,14 @@ pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String
         .map_err(|e| format!("surrogate: cannot create {}: {e}", args.out_dir.display()))?;
     let mut qois = Vec::new();
     let mut samples = Vec::new();
-    for q in 0..2 {
-        let (r, yp, yk) = fit_qoi(&inputs, &res, q, &train, &valid, args)?;
+    for q in 0..args.qois.len() {
+        let (r, yp, yk) = fit_qoi(inputs, &res, q, &train, &valid, args)?;
         qois.push(r);
         samples.push((yp, yk));
     }
     let mut figures = Vec::new();
     if args.figures {
-        figures = draw_figures(args, &res, &inputs, &qois, &samples)?;
+        figures = draw_figures(args, &res, inputs, &qois, &samples)?;
     }
     let json = args.out_dir.join("surrogate_report.json");
     let mut rep = SurrogateReport {
@@ -348,8 +422,9 @@ pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String
         seed: args.seed,
         density_samples: args.density_samples,
         inputs: inputs.names(),
+        marginals: inputs.marginals.clone(),
         qois,
-        paper_total_indices: vec![("L_c".into(), 0.8513), ("M".into(), 0.1376)],
+        reference_totals,
         figures: figures.iter().map(|p| p.display().to_string()).collect(),
         json: json.display().to_string(),
     };
@@ -371,7 +446,7 @@ fn draw_figures(
     samples: &[(Vec<f64>, Vec<f64>)],
 ) -> Result<Vec<PathBuf>, String> {
     let mut files = Vec::new();
-    let cols: Vec<Vec<f64>> = (0..6)
+    let cols: Vec<Vec<f64>> = (0..inputs.dim())
         .map(|k| res.x.iter().map(|r| r[k]).collect())
         .collect();
     let mut panels: Vec<Histogram> = inputs
@@ -379,18 +454,14 @@ fn draw_figures(
         .iter()
         .zip(&cols)
         .map(|(m, v)| Histogram {
-            label: format!("{} ({})", m.name, m.unit),
+            label: m.axis_label(),
             values: v,
         })
         .collect();
-    panels.push(Histogram {
-        label: "mean |x1| (m)".into(),
-        values: &res.y[0],
-    });
-    panels.push(Histogram {
-        label: "mean |f| (N)".into(),
-        values: &res.y[1],
-    });
+    panels.extend(args.qois.iter().zip(&res.y).map(|(spec, y)| Histogram {
+        label: spec.axis_label(),
+        values: y,
+    }));
     files.extend(crate::plots::figure_histograms(
         &args.out_dir.join("fig8_histograms"),
         &panels,
@@ -407,20 +478,16 @@ fn draw_figures(
     let dpanels: Vec<DensityPanel> = qois
         .iter()
         .zip(&others)
-        .enumerate()
-        .map(|(k, (q, other))| {
+        .zip(args.qois.iter().zip(&res.y))
+        .map(|((q, other), (spec, y))| {
             let (cn, on) = if q.chosen == "pce" {
                 ("PCE", "Kriging")
             } else {
                 ("Kriging", "PCE")
             };
             DensityPanel {
-                label: if k == 0 {
-                    "mean |x1| (m)".into()
-                } else {
-                    "mean |f| (N)".into()
-                },
-                runs: &res.y[k],
+                label: spec.axis_label(),
+                runs: y,
                 curves: vec![
                     (
                         format!("{cn} (chosen), {:.0e} samples", args.density_samples as f64),
@@ -441,22 +508,15 @@ fn draw_figures(
         &dpanels,
     )?);
 
-    let names: Vec<String> = INPUT_COLUMNS.iter().map(|s| s.to_string()).collect();
+    let names = inputs.names();
     let bars = SobolBars {
         inputs: &names,
         series: qois
             .iter()
-            .map(|q| {
+            .zip(&args.qois)
+            .map(|(q, spec)| {
                 (
-                    format!(
-                        "{} ({})",
-                        if q.name == QOI_COLUMNS[0] {
-                            "mean |x1|"
-                        } else {
-                            "mean |f|"
-                        },
-                        q.chosen
-                    ),
+                    format!("{} ({})", spec.display_name(), q.chosen),
                     q.total_indices.clone(),
                 )
             })

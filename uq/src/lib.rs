@@ -1,6 +1,8 @@
 //! Uncertainty quantification for srths campaigns (MODEL.md sections 6 and 7): input
 //! distributions and Latin Hypercube designs, sparse polynomial chaos by least-angle regression,
 //! universal Kriging, Sobol' indices, kernel densities and the `srths surrogate` command.
+//! Nothing here is specific to one campaign: the inputs and QoIs are arguments (the paper's
+//! campaign is a test fixture in [`synthetic`]).
 
 pub mod basis;
 pub mod command;
@@ -17,10 +19,12 @@ pub mod pce;
 pub mod plots;
 pub mod results;
 pub mod sobol_mc;
+mod special;
 pub mod synthetic;
 pub mod testfns;
 pub mod validation;
 
 pub use command::{SurrogateArgs, SurrogateReport, surrogate_command};
-pub use input::{CAMPAIGN_INPUTS, CampaignInput, Distribution, Inputs, Marginal, campaign_inputs};
+pub use input::{Distribution, Inputs, Marginal};
 pub use lhs::latin_hypercube;
+pub use results::QoiSpec;

@@ -102,7 +102,7 @@ fn draw_histograms<DB: DrawingBackend>(
     panels: &[Histogram],
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(e)?;
-    let cols = 4;
+    let cols = HISTOGRAM_COLUMNS;
     let rows = panels.len().div_ceil(cols);
     let areas = root.split_evenly((rows, cols));
     for (p, area) in panels.iter().zip(areas) {
@@ -141,7 +141,8 @@ fn draw_densities<DB: DrawingBackend>(
     panels: &[DensityPanel],
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(e)?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
+    let cols = panels.len().clamp(1, DENSITY_COLUMNS);
+    let areas = root.split_evenly((panels.len().div_ceil(cols).max(1), cols));
     let colours = [
         RGBColor(200, 40, 40),
         RGBColor(30, 120, 30),
@@ -308,17 +309,29 @@ macro_rules! both {
     }};
 }
 
-/// Fig. 8: histograms of the inputs and QoIs; writes `<stem>.png` and `<stem>.svg`.
+/// Panels per row of Fig. 8.
+const HISTOGRAM_COLUMNS: usize = 4;
+/// Panels per row of Fig. 9.
+const DENSITY_COLUMNS: usize = 3;
+
+/// Fig. 8: histograms of the inputs and QoIs, four panels a row (1400 px wide, 325 px a row,
+/// at least two rows); writes `<stem>.png` and `<stem>.svg`.
 pub fn figure_histograms(stem: &Path, panels: &[Histogram]) -> Result<Vec<PathBuf>, String> {
-    both!(stem, (1400, 650), draw_histograms, panels)
+    let rows = panels.len().div_ceil(HISTOGRAM_COLUMNS).max(2) as u32;
+    both!(stem, (1400, 325 * rows), draw_histograms, panels)
 }
 
-/// Fig. 9: densities of the QoIs from surrogate samples against the runs.
+/// Fig. 9: densities of the QoIs from surrogate samples against the runs, up to three panels
+/// a row (650 px a panel, at least 1300 px wide; 520 px a row).
 pub fn figure_densities(stem: &Path, panels: &[DensityPanel]) -> Result<Vec<PathBuf>, String> {
-    both!(stem, (1300, 520), draw_densities, panels)
+    let cols = panels.len().clamp(1, DENSITY_COLUMNS);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let size = (650 * cols.max(2) as u32, 520 * rows as u32);
+    both!(stem, size, draw_densities, panels)
 }
 
-/// Fig. 10: total Sobol' indices per QoI.
+/// Fig. 10: total Sobol' indices per QoI (900 px wide up to six inputs, 150 px an input above).
 pub fn figure_sobol(stem: &Path, bars: &SobolBars) -> Result<Vec<PathBuf>, String> {
-    both!(stem, (900, 520), draw_sobol, bars)
+    let width = (150 * bars.inputs.len() as u32).max(900);
+    both!(stem, (width, 520), draw_sobol, bars)
 }

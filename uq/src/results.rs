@@ -1,32 +1,86 @@
-//! Reader (and, for tests, writer) of a campaign results CSV: header
-//! `sample,L_b,L_c,M,Z,K_xa,K_wa,qoi_mean_abs_x1,qoi_mean_abs_f,J1,J2,J3,status,error`,
-//! inputs in SI (m, m, kg, -, Ns/m, N), QoIs in m and N. Only rows with status `ok` are used.
+//! Reader (and, for tests, writer) of a campaign results CSV. The header holds `sample`, the
+//! campaign's input columns, its QoI columns, `status` and `error` (the master writes
+//! `sample,<inputs...>,<qois...>,J1,J2,J3,status,error`); every column is found by name and
+//! columns not asked for (J1..J3, ...) are ignored. Values are in the units of the inputs'
+//! marginals and of the [`QoiSpec`]s. Only rows with status `ok` are used.
 
+use crate::input::Inputs;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Input columns, in the order of [`crate::input::CAMPAIGN_INPUTS`].
-pub const INPUT_COLUMNS: [&str; 6] = ["L_b", "L_c", "M", "Z", "K_xa", "K_wa"];
-/// QoI columns: mean |x1| (m) and mean |f| (N).
-pub const QOI_COLUMNS: [&str; 2] = ["qoi_mean_abs_x1", "qoi_mean_abs_f"];
-/// Full header written by the campaign.
-pub const HEADER: [&str; 14] = [
-    "sample",
-    "L_b",
-    "L_c",
-    "M",
-    "Z",
-    "K_xa",
-    "K_wa",
-    "qoi_mean_abs_x1",
-    "qoi_mean_abs_f",
-    "J1",
-    "J2",
-    "J3",
-    "status",
-    "error",
-];
+/// Columns every results file has besides the inputs and QoIs.
+pub const RESERVED_COLUMNS: [&str; 3] = ["sample", "status", "error"];
+
 /// Fewest successful runs a surrogate is fitted to.
 pub const MIN_OK_RUNS: usize = 20;
+
+/// One quantity of interest of a campaign: its results column and how to show it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct QoiSpec {
+    /// Column name in the results CSV ("qoi_mean_abs_x1").
+    pub column: String,
+    /// SI unit of the values ("m", "N", "-").
+    pub unit: String,
+    /// Human-readable meaning ("mean |x1|"); may be empty (figures then show the column).
+    #[serde(default)]
+    pub label: String,
+}
+
+impl QoiSpec {
+    /// A QoI from its column, unit and label.
+    pub fn new(column: &str, unit: &str, label: &str) -> Self {
+        QoiSpec {
+            column: column.to_string(),
+            unit: unit.to_string(),
+            label: label.to_string(),
+        }
+    }
+
+    /// The label, or the column when there is none: "mean |x1|".
+    pub fn display_name(&self) -> &str {
+        if self.label.is_empty() {
+            &self.column
+        } else {
+            &self.label
+        }
+    }
+
+    /// Axis label of figures: "mean |x1| (m)".
+    pub fn axis_label(&self) -> String {
+        format!("{} ({})", self.display_name(), self.unit)
+    }
+}
+
+/// Checks the columns a campaign asks for: at least one input and one QoI, non-empty names,
+/// all distinct, none of [`RESERVED_COLUMNS`].
+pub fn check_columns(inputs: &Inputs, qois: &[QoiSpec]) -> Result<(), String> {
+    inputs.validate()?;
+    if qois.is_empty() {
+        return Err("qois: at least one QoI is needed".into());
+    }
+    let names: Vec<&str> = inputs
+        .marginals
+        .iter()
+        .map(|m| m.name.as_str())
+        .chain(qois.iter().map(|q| q.column.as_str()))
+        .collect();
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() {
+            return Err("qois: a QoI has an empty column name".into());
+        }
+        if RESERVED_COLUMNS.contains(n) {
+            return Err(format!(
+                "column `{n}` is reserved for the results file's own columns (sample, status, error)"
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(format!(
+                "column `{n}` is named twice among the inputs and QoIs; they must be distinct"
+            ));
+        }
+    }
+    Ok(())
+}
 
 /// The successful runs of a campaign.
 #[derive(Debug, Clone)]
@@ -34,17 +88,24 @@ pub struct CampaignResults {
     pub path: PathBuf,
     /// Sample ids of the ok rows.
     pub samples: Vec<u64>,
-    /// Inputs of the ok rows (SI), columns as [`INPUT_COLUMNS`].
+    /// Inputs of the ok rows (one row per run), in the order of the [`Inputs`] read.
     pub x: Vec<Vec<f64>>,
-    /// QoIs of the ok rows, one vector per [`QOI_COLUMNS`] entry.
-    pub y: [Vec<f64>; 2],
+    /// QoIs of the ok rows: one vector per [`QoiSpec`] read, in their order.
+    pub y: Vec<Vec<f64>>,
     /// Rows with status `failed`.
     pub failed: usize,
 }
 
-/// Reads a results file; errors name the file, the line and the column.
-pub fn read_results(path: &Path) -> Result<CampaignResults, String> {
+/// Reads a results file: the columns of `inputs` (each value must lie in its marginal's
+/// support) and of `qois`, found by name in the header. Errors name the file, the line and
+/// the column; at least [`MIN_OK_RUNS`] ok rows are needed.
+pub fn read_results(
+    path: &Path,
+    inputs: &Inputs,
+    qois: &[QoiSpec],
+) -> Result<CampaignResults, String> {
     let shown = path.display();
+    check_columns(inputs, qois).map_err(|e| format!("{shown}: {e}"))?;
     let mut rd = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
@@ -60,13 +121,14 @@ pub fn read_results(path: &Path) -> Result<CampaignResults, String> {
             .position(|h| h == name)
             .ok_or_else(|| format!("{shown}: line 1: missing column `{name}` in the header"))
     };
-    let xi: Vec<usize> = INPUT_COLUMNS
+    let xi: Vec<usize> = inputs
+        .marginals
         .iter()
-        .map(|c| col(c))
+        .map(|m| col(&m.name))
         .collect::<Result<_, _>>()?;
-    let yi: Vec<usize> = QOI_COLUMNS
+    let yi: Vec<usize> = qois
         .iter()
-        .map(|c| col(c))
+        .map(|q| col(&q.column))
         .collect::<Result<_, _>>()?;
     let si = col("sample")?;
     let st = col("status")?;
@@ -74,7 +136,7 @@ pub fn read_results(path: &Path) -> Result<CampaignResults, String> {
         path: path.to_path_buf(),
         samples: Vec::new(),
         x: Vec::new(),
-        y: [Vec::new(), Vec::new()],
+        y: vec![Vec::new(); qois.len()],
         failed: 0,
     };
     for rec in rd.records() {
@@ -116,19 +178,22 @@ pub fn read_results(path: &Path) -> Result<CampaignResults, String> {
         out.samples.push(sample.parse().map_err(|_| {
             format!("{shown}: line {line}: column `sample`: `{sample}` is not an integer")
         })?);
-        let mut row = Vec::with_capacity(6);
-        for (&k, name) in xi.iter().zip(INPUT_COLUMNS) {
-            let v = num(k, name)?;
-            if v <= 0.0 {
+        let mut row = Vec::with_capacity(xi.len());
+        for (&k, m) in xi.iter().zip(&inputs.marginals) {
+            let v = num(k, &m.name)?;
+            if !m.distribution.in_support(v) {
                 return Err(format!(
-                    "{shown}: line {line}: column `{name}`: {v} is outside the support of a lognormal input (must be > 0)"
+                    "{shown}: line {line}: column `{}`: {v} is outside the support of its distribution {} ({})",
+                    m.name,
+                    m.distribution,
+                    m.distribution.support_description()
                 ));
             }
             row.push(v);
         }
         out.x.push(row);
-        for (q, (&k, name)) in yi.iter().zip(QOI_COLUMNS).enumerate() {
-            out.y[q].push(num(k, name)?);
+        for (q, (&k, spec)) in yi.iter().zip(qois).enumerate() {
+            out.y[q].push(num(k, &spec.column)?);
         }
     }
     if out.x.len() < MIN_OK_RUNS {
@@ -141,60 +206,189 @@ pub fn read_results(path: &Path) -> Result<CampaignResults, String> {
     Ok(out)
 }
 
-/// Writes a results file in the campaign's format (tests and examples): `rows` holds
-/// (inputs, [qoi_x1, qoi_f]) per sample; every row has status `ok` and zero tracking metrics.
-pub fn write_results(path: &Path, rows: &[(Vec<f64>, [f64; 2])]) -> Result<(), String> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let err = |e: csv::Error| format!("{}: {e}", path.display());
-    w.write_record(HEADER).map_err(err)?;
+/// Writes a results file in the campaign's layout (tests and examples):
+/// `sample,<inputs...>,<qois...>,J1,J2,J3,status,error`, the header the master writes for the
+/// paper's columns. `rows` holds (input values, QoI values) per sample, in the order of the
+/// names; every row has status `ok` and zero tracking metrics.
+pub fn write_results<I: AsRef<str>, Q: AsRef<str>>(
+    path: &Path,
+    inputs: &[I],
+    qois: &[Q],
+    rows: &[(Vec<f64>, Vec<f64>)],
+) -> Result<(), String> {
+    let shown = path.display();
+    let mut w = csv::Writer::from_path(path).map_err(|e| format!("{shown}: {e}"))?;
+    let err = |e: csv::Error| format!("{shown}: {e}");
+    let mut header = vec!["sample"];
+    header.extend(inputs.iter().map(|s| s.as_ref()));
+    header.extend(qois.iter().map(|s| s.as_ref()));
+    header.extend(["J1", "J2", "J3", "status", "error"]);
+    w.write_record(&header).map_err(err)?;
     for (i, (x, q)) in rows.iter().enumerate() {
+        if x.len() != inputs.len() || q.len() != qois.len() {
+            return Err(format!(
+                "{shown}: row {i} has {} inputs and {} QoIs, expected {} and {}",
+                x.len(),
+                q.len(),
+                inputs.len(),
+                qois.len()
+            ));
+        }
         let mut rec = vec![i.to_string()];
         rec.extend(x.iter().map(|v| format!("{v:e}")));
         rec.extend(q.iter().map(|v| format!("{v:e}")));
         rec.extend(["0", "0", "0", "ok", ""].map(String::from));
         w.write_record(&rec).map_err(err)?;
     }
-    w.flush().map_err(|e| format!("{}: {e}", path.display()))
+    w.flush().map_err(|e| format!("{shown}: {e}"))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::input::{Distribution, Marginal};
+    use crate::synthetic::{paper_qois, paper_table1_inputs};
 
-    fn rows(n: usize) -> Vec<(Vec<f64>, [f64; 2])> {
-        crate::input::campaign_inputs()
+    fn rows(n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
+        paper_table1_inputs()
             .sample_lhs(n, 3)
             .into_iter()
             .map(|x| {
-                let q = [x[1] * 1e-3, x[2] * 0.2];
+                let q = vec![x[1] * 1e-3, x[2] * 0.2];
                 (x, q)
             })
             .collect()
+    }
+
+    fn write(p: &Path, rows: &[(Vec<f64>, Vec<f64>)]) {
+        let q: Vec<String> = paper_qois().into_iter().map(|q| q.column).collect();
+        write_results(p, &paper_table1_inputs().names(), &q, rows).unwrap();
+    }
+
+    fn read(p: &Path) -> Result<CampaignResults, String> {
+        read_results(p, &paper_table1_inputs(), &paper_qois())
     }
 
     #[test]
     fn round_trip_and_failed_rows() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("r.csv");
-        write_results(&p, &rows(30)).unwrap();
+        write(&p, &rows(30));
         let mut text = std::fs::read_to_string(&p).unwrap();
         text.push_str("30,1,1,1,1,1,1,,,,,,failed,solver diverged\n");
         std::fs::write(&p, text).unwrap();
-        let r = read_results(&p).unwrap();
-        assert_eq!((r.x.len(), r.failed), (30, 1));
+        let r = read(&p).unwrap();
+        assert_eq!((r.x.len(), r.failed, r.y.len()), (30, 1, 2));
         assert_eq!(r.x[0], rows(30)[0].0);
+        assert_eq!(r.y[1][3], rows(30)[3].1[1]);
+    }
+
+    #[test]
+    fn columns_are_found_by_name_and_others_ignored() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r.csv");
+        // the QoIs before the inputs, an unknown column in between, status before sample
+        let mut text = String::from("y,extra,b,a,status,error,sample\n");
+        for i in 0..25 {
+            let (a, b) = (0.1 + 0.01 * i as f64, -3.0 + 0.2 * i as f64);
+            text += &format!("{},{},{b},{a},ok,,{i}\n", 2.0 * a, i * 7);
+        }
+        std::fs::write(&p, text).unwrap();
+        let inputs = Inputs::new(vec![
+            Marginal::new("a", Distribution::uniform(0.0, 1.0).unwrap(), "m").unwrap(),
+            Marginal::new("b", Distribution::normal(0.0, 2.0).unwrap(), "kg").unwrap(),
+        ])
+        .unwrap();
+        let r = read_results(&p, &inputs, &[QoiSpec::new("y", "N", "force")]).unwrap();
+        assert_eq!(r.x[3], vec![0.1 + 0.01 * 3.0, -3.0 + 0.2 * 3.0]);
+        assert_eq!(
+            r.y,
+            vec![r.x.iter().map(|x| 2.0 * x[0]).collect::<Vec<_>>()]
+        );
+        assert_eq!(r.samples[24], 24);
+    }
+
+    #[test]
+    fn values_outside_the_support_name_the_distribution() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("support.csv");
+        let inputs = Inputs::new(vec![
+            Marginal::new("u", Distribution::uniform(0.0, 2.0).unwrap(), "m").unwrap(),
+            Marginal::new(
+                "t",
+                Distribution::truncated_normal(1.0, 1.0, 0.0, 3.0).unwrap(),
+                "s",
+            )
+            .unwrap(),
+        ])
+        .unwrap();
+        let qois = [QoiSpec::new("y", "-", "")];
+        let mut good: Vec<(Vec<f64>, Vec<f64>)> = (0..25)
+            .map(|i| (vec![0.05 * i as f64, 1.0], vec![1.0]))
+            .collect();
+        write_results(&p, &inputs.names(), &["y"], &good).unwrap();
+        assert!(read_results(&p, &inputs, &qois).is_ok());
+        good[6].0[0] = 2.5;
+        write_results(&p, &inputs.names(), &["y"], &good).unwrap();
+        let e = read_results(&p, &inputs, &qois).unwrap_err();
+        assert!(
+            e.contains("support.csv")
+                && e.contains("line 8")
+                && e.contains("column `u`")
+                && e.contains("2.5")
+                && e.contains("uniform(lower 0, upper 2)")
+                && e.contains("must be in [0, 2]"),
+            "{e}"
+        );
+        good[6].0[0] = 1.0;
+        good[9].0[1] = 0.0;
+        write_results(&p, &inputs.names(), &["y"], &good).unwrap();
+        let e = read_results(&p, &inputs, &qois).unwrap_err();
+        assert!(
+            e.contains("line 11") && e.contains("column `t`") && e.contains("truncated_normal"),
+            "{e}"
+        );
+        // the paper's lognormals
+        let pth = dir.path().join("neg.csv");
+        let mut r = rows(25);
+        r[2].0[2] = -5.0;
+        write(&pth, &r);
+        let e = read(&pth).unwrap_err();
+        assert!(
+            e.contains("line 4") && e.contains("`M`") && e.contains("must be > 0"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn requested_columns_must_be_distinct() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r.csv");
+        write(&p, &rows(25));
+        let e =
+            read_results(&p, &paper_table1_inputs(), &[QoiSpec::new("M", "kg", "")]).unwrap_err();
+        assert!(e.contains("`M` is named twice"), "{e}");
+        let e = read_results(&p, &paper_table1_inputs(), &[]).unwrap_err();
+        assert!(e.contains("at least one QoI"), "{e}");
+        let e = read_results(
+            &p,
+            &paper_table1_inputs(),
+            &[QoiSpec::new("status", "-", "")],
+        )
+        .unwrap_err();
+        assert!(e.contains("reserved"), "{e}");
     }
 
     #[test]
     fn malformed_rows_name_file_line_and_column() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("bad.csv");
-        write_results(&p, &rows(25)).unwrap();
+        write(&p, &rows(25));
         let text = std::fs::read_to_string(&p).unwrap();
         let mut lines: Vec<String> = text.lines().map(String::from).collect();
         lines[4] = lines[4].replacen(",ok,", ",maybe,", 1);
         std::fs::write(&p, lines.join("\n")).unwrap();
-        let e = read_results(&p).unwrap_err();
+        let e = read(&p).unwrap_err();
         assert!(
             e.contains("bad.csv") && e.contains("line 5") && e.contains("status"),
             "{e}"
@@ -205,7 +399,7 @@ mod tests {
         f[3] = "heavy";
         lines[7] = f.join(",");
         std::fs::write(&p, lines.join("\n")).unwrap();
-        let e = read_results(&p).unwrap_err();
+        let e = read(&p).unwrap_err();
         assert!(
             e.contains("line 8") && e.contains("`M`") && e.contains("heavy"),
             "{e}"
@@ -214,7 +408,7 @@ mod tests {
         let mut lines: Vec<String> = text.lines().map(String::from).collect();
         lines[2] = "1,2,3".into();
         std::fs::write(&p, lines.join("\n")).unwrap();
-        let e = read_results(&p).unwrap_err();
+        let e = read(&p).unwrap_err();
         assert!(e.contains("line 3"), "{e}");
     }
 
@@ -222,17 +416,13 @@ mod tests {
     fn too_few_runs_and_missing_columns_are_reported() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("small.csv");
-        write_results(&p, &rows(19)).unwrap();
-        let e = read_results(&p).unwrap_err();
+        write(&p, &rows(19));
+        let e = read(&p).unwrap_err();
         assert!(e.contains("only 19 successful runs"), "{e}");
         std::fs::write(&p, "sample,L_b\n1,2\n").unwrap();
+        assert!(read(&p).unwrap_err().contains("missing column `L_c`"));
         assert!(
-            read_results(&p)
-                .unwrap_err()
-                .contains("missing column `L_c`")
-        );
-        assert!(
-            read_results(&dir.path().join("none.csv"))
+            read(&dir.path().join("none.csv"))
                 .unwrap_err()
                 .contains("cannot open")
         );

@@ -44,11 +44,12 @@ pub struct PowerProduct {
 }
 
 impl PowerProduct {
-    /// Six lognormal inputs with CV 20 % (the campaign's Table 1) and exponents chosen so that
-    /// the second one dominates, as L_c does in the paper.
+    /// Six lognormal inputs with CV 20 % (the paper's Table 1, the fixture
+    /// [`crate::synthetic::paper_table1_inputs`]) and exponents chosen so that the second one
+    /// dominates, as L_c does in the paper.
     pub fn campaign_like() -> Self {
         PowerProduct {
-            inputs: crate::input::campaign_inputs(),
+            inputs: crate::synthetic::paper_table1_inputs(),
             exponents: vec![0.5, -2.5, 1.0, -0.3, -0.2, 0.1],
             scale: 1.0,
         }

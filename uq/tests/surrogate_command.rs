@@ -1,8 +1,15 @@
 //! `surrogate_command` end to end on a synthetic 200-run campaign (analytic stand-ins for the
 //! QoIs), and its errors on malformed or too small results files.
 
-use srths_uq::synthetic::{synthetic_f, write_synthetic_campaign};
+use srths_uq::synthetic::{
+    paper_qois, paper_reference_totals, paper_table1_inputs, synthetic_f, write_synthetic_campaign,
+};
 use srths_uq::{SurrogateArgs, surrogate_command};
+use std::path::PathBuf;
+
+fn paper_args(csv: PathBuf, out: PathBuf) -> SurrogateArgs {
+    SurrogateArgs::new(csv, out, paper_table1_inputs(), paper_qois())
+}
 
 #[test]
 fn synthetic_campaign_to_report_and_figures() {
@@ -15,7 +22,8 @@ fn synthetic_campaign_to_report_and_figures() {
         sobol_samples: 2_000,
         bootstrap: 20,
         print: false,
-        ..SurrogateArgs::new(csv, out.clone())
+        reference_totals: Some(paper_reference_totals()),
+        ..paper_args(csv, out.clone())
     };
     let rep = surrogate_command(&args).unwrap();
     assert_eq!(
@@ -43,7 +51,7 @@ fn synthetic_campaign_to_report_and_figures() {
         assert!((q.density.pdf.iter().sum::<f64>() * dx - 1.0).abs() < 1e-3);
     }
     // the analytic mean of the f stand-in is close to the surrogate mean
-    let m: f64 = srths_uq::campaign_inputs()
+    let m: f64 = paper_table1_inputs()
         .sample_lhs(20_000, 3)
         .iter()
         .map(|x| synthetic_f(x))
@@ -54,6 +62,15 @@ fn synthetic_campaign_to_report_and_figures() {
         serde_json::from_str(&std::fs::read_to_string(out.join("surrogate_report.json")).unwrap())
             .unwrap();
     assert_eq!(json["qois"].as_array().unwrap().len(), 2);
+    assert_eq!(json["qois"][1]["unit"], "N");
+    assert_eq!(json["qois"][0]["label"], "mean |x1|");
+    assert_eq!(json["marginals"][1]["label"], "column length");
+    assert_eq!(json["reference_totals"]["label"], "paper (both QoIs)");
+    assert_eq!(json["reference_totals"]["total_indices"][0][0], "L_c");
+    assert!(
+        rep.summary()
+            .contains("paper (both QoIs): L_c 85.13 %, M 13.76 %")
+    );
     for stem in ["fig8_histograms", "fig9_densities", "fig10_sobol_total"] {
         for ext in ["png", "svg"] {
             let p = out.join(format!("{stem}.{ext}"));
@@ -73,12 +90,20 @@ fn bad_results_files_get_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("small.csv");
     write_synthetic_campaign(&csv, 12, 1).unwrap();
-    let e = surrogate_command(&SurrogateArgs::new(csv.clone(), dir.path().join("o"))).unwrap_err();
+    let e = surrogate_command(&paper_args(csv.clone(), dir.path().join("o"))).unwrap_err();
     assert!(
         e.contains("small.csv") && e.contains("only 12 successful runs"),
         "{e}"
     );
     std::fs::write(&csv, "sample,L_b,L_c\n0,1,2\n").unwrap();
-    let e = surrogate_command(&SurrogateArgs::new(csv, dir.path().join("o"))).unwrap_err();
+    let e = surrogate_command(&paper_args(csv.clone(), dir.path().join("o"))).unwrap_err();
     assert!(e.contains("missing column"), "{e}");
+    let mut args = paper_args(csv.clone(), dir.path().join("o"));
+    args.reference_totals = Some(("a study".into(), vec![("L_x".into(), 0.5)]));
+    let e = surrogate_command(&args).unwrap_err();
+    assert!(e.contains("a study") && e.contains("`L_x`"), "{e}");
+    let mut args = paper_args(csv, dir.path().join("o"));
+    args.qois.clear();
+    let e = surrogate_command(&args).unwrap_err();
+    assert!(e.contains("at least one QoI"), "{e}");
 }
