@@ -34,6 +34,13 @@ enum Command {
     /// PCE and Kriging surrogates of a campaign's QoIs, validation, Sobol' indices and
     /// densities; inputs, distributions and QoIs come from the campaign's campaign.json.
     Surrogate(SurrogateCli),
+    /// The total Sobol' indices of several surrogate reports side by side, with their
+    /// references (e.g. the paper's).
+    Compare {
+        /// surrogate_report.json files written by `srths surrogate`.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+    },
     /// Study files: `srths study check FILE`.
     Study {
         #[command(subcommand)]
@@ -373,6 +380,9 @@ fn main() {
         Command::Run(a) => run(a),
         Command::Campaign(a) => campaign_cmd(a),
         Command::Surrogate(a) => surrogate(a),
+        Command::Compare { reports } => srths_uq::compare_reports(reports)
+            .map(|t| print!("{t}"))
+            .map_err(|e| anyhow::anyhow!(e)),
         Command::Study {
             command: StudyCommand::Check(a),
         } => check(a),

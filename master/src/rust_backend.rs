@@ -15,12 +15,15 @@ use anyhow::{Result, anyhow, bail};
 use srths_fmi::{FmiError, Instance, Model};
 use std::sync::Arc;
 
+/// Builds an initialised unit: (unit name, instance name, its description, its parameters).
+type MakeUnit = fn(&str, &str, Arc<ModelDescription>, &Grouped) -> Result<Box<dyn Substructure>>;
+
 /// A model that can run in-process: its identifier, description and constructor.
 #[derive(Clone, Copy)]
 struct Entry {
     id: &'static str,
     description: fn() -> String,
-    make: fn(&str, &str, Arc<ModelDescription>, &Grouped) -> Result<Box<dyn Substructure>>,
+    make: MakeUnit,
 }
 
 fn entry<M: Model>() -> Entry {

@@ -206,7 +206,15 @@ fn a_campaign_killed_with_sigkill_resumes_to_the_identical_file() {
 fn resuming_with_a_changed_study_is_refused_naming_what_changed() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("c");
-    let args = ["--samples", "2", "--duration", "1", "--tail", "0.1", "--quiet"];
+    let args = [
+        "--samples",
+        "2",
+        "--duration",
+        "1",
+        "--tail",
+        "0.1",
+        "--quiet",
+    ];
     assert!(srths(&args, &out).status().unwrap().success());
     let before = std::fs::read(out.join("results.csv")).unwrap();
     let o = srths(&args, &out)

@@ -528,3 +528,82 @@ fn draw_figures(
     )?);
     Ok(files)
 }
+
+/// `srths compare`: the total Sobol' indices of the chosen surrogate of every QoI of several
+/// surrogate reports (`surrogate_report.json`), side by side with each report's reference,
+/// one row per (report, QoI), one column per input (the union of the reports' inputs, in order
+/// of first appearance; "-" where a report lacks an input).
+pub fn compare_reports(paths: &[PathBuf]) -> Result<String, String> {
+    let mut reports = Vec::new();
+    for p in paths {
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| format!("compare: cannot read {}: {e}", p.display()))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| format!("compare: {} is not a surrogate report: {e}", p.display()))?;
+        let inputs: Vec<String> = v["inputs"]
+            .as_array()
+            .ok_or_else(|| format!("compare: {} has no `inputs`", p.display()))?
+            .iter()
+            .filter_map(|s| s.as_str().map(String::from))
+            .collect();
+        reports.push((p, v, inputs));
+    }
+    let mut columns: Vec<String> = Vec::new();
+    for (_, _, inputs) in &reports {
+        for i in inputs {
+            if !columns.contains(i) {
+                columns.push(i.clone());
+            }
+        }
+    }
+    let pct = |x: Option<f64>| {
+        x.map(|x| format!("{:.1} %", 100.0 * x))
+            .unwrap_or("-".into())
+    };
+    let mut s = format!("{:<44}", "total Sobol' indices");
+    for c in &columns {
+        s += &format!("{c:>10}");
+    }
+    s.push('\n');
+    for (p, v, inputs) in &reports {
+        s += &format!("{}\n", p.display());
+        for q in v["qois"].as_array().into_iter().flatten() {
+            let name = format!(
+                "  {} ({})",
+                q["name"].as_str().unwrap_or("?"),
+                q["chosen"].as_str().unwrap_or("?")
+            );
+            s += &format!("{name:<44}");
+            let totals: Vec<f64> = q["total_indices"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|x| x.as_f64())
+                .collect();
+            for c in &columns {
+                let x = inputs
+                    .iter()
+                    .position(|i| i == c)
+                    .and_then(|k| totals.get(k));
+                s += &format!("{:>10}", pct(x.copied()));
+            }
+            s.push('\n');
+        }
+        if let Some(r) = v["reference_totals"].as_object() {
+            s += &format!(
+                "{:<44}",
+                format!("  {}", r["label"].as_str().unwrap_or("reference"))
+            );
+            let pairs = r["total_indices"].as_array().cloned().unwrap_or_default();
+            for c in &columns {
+                let x = pairs
+                    .iter()
+                    .find(|p| p[0].as_str() == Some(c))
+                    .and_then(|p| p[1].as_f64());
+                s += &format!("{:>10}", pct(x));
+            }
+            s.push('\n');
+        }
+    }
+    Ok(s)
+}

@@ -24,7 +24,7 @@ pub mod synthetic;
 pub mod testfns;
 pub mod validation;
 
-pub use command::{SurrogateArgs, SurrogateReport, surrogate_command};
+pub use command::{SurrogateArgs, SurrogateReport, compare_reports, surrogate_command};
 pub use input::{Distribution, Inputs, Marginal};
 pub use lhs::latin_hypercube;
 pub use results::QoiSpec;

@@ -274,10 +274,10 @@ pub fn qoi_signals(system: &System) -> Vec<Signal> {
     let mut out: Vec<Signal> = Vec::new();
     for q in &system.study.qois {
         for name in std::iter::once(&q.signal).chain(q.target.as_ref()) {
-            if !out.iter().any(|s| &s.column == name) {
-                if let Some(s) = system.study.signals.iter().find(|s| &s.column == name) {
-                    out.push(s.clone());
-                }
+            if !out.iter().any(|s| &s.column == name)
+                && let Some(s) = system.study.signals.iter().find(|s| &s.column == name)
+            {
+                out.push(s.clone());
             }
         }
     }
