@@ -1,7 +1,8 @@
-"""The coupled hybrid run driven from Python by fmpy (fmpy_coupling.py: FMU2Slave, the same
-Jacobi loop) agrees with the Rust master's `srths run` through the same FMUs to 1e-10 of each
-signal's peak, on the first 5 s (PGA at 4.3 s) of the built-in El Centro N-S record at 40 % plus a 0.5 s tail.
-The excitation itself is rebuilt here independently (numpy.interp of master/data's record).
+"""The coupled hybrid run of the paper's study (studies/paper.toml) driven from Python by fmpy
+(fmpy_coupling.py: FMU2Slave, the same Jacobi loop) agrees with the Rust master's `srths run`
+through the same FMUs to 1e-10 of each signal's peak, on the first 5 s (PGA at 4.3 s) of the
+built-in El Centro N-S record at 40 % plus a 0.5 s tail. The excitation itself is rebuilt here
+independently (numpy.interp of master/data's record).
 """
 
 import os
@@ -17,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("SRTHS_FMU_DIR", ROOT / "build" / "fmus"))
 STEP = 1.0 / 4096.0
 G = 9.80665
+STUDY = fmpy_coupling.Study(fmpy_coupling.DEFAULT_STUDY, FMU_DIR)
 
 
 def srths_binary():
@@ -30,11 +32,12 @@ def srths_binary():
 
 @pytest.fixture(scope="module")
 def rust_series(tmp_path_factory):
-    for name in fmpy_coupling.UNITS:
-        assert (FMU_DIR / f"srths_{name}.fmu").is_file(), "run scripts/build-fmus first"
+    for path, _ in STUDY.units.values():
+        assert path.is_file(), "run scripts/build-fmus first"
     out = tmp_path_factory.mktemp("run")
     subprocess.run(
-        [srths_binary(), "run", "--backend", "fmu", "--fmu-dir", str(FMU_DIR),
+        [srths_binary(), "run", "--study", str(fmpy_coupling.DEFAULT_STUDY),
+         "--backend", "fmu", "--fmu-dir", str(FMU_DIR),
          "--duration", "5", "--tail", "0.5", "--out", str(out)],
         check=True,
     )
@@ -52,12 +55,12 @@ def test_excitation_matches_an_independent_resampling(rust_series):
     a = np.interp(t, t_rec, a_rec)
     peak = np.abs(a).max()
     assert peak > 1.2  # 40 % of the 0.313 g PGA at 4.3 s
-    np.testing.assert_allclose(rust_series["a_g_m_s2"], a, rtol=0, atol=1e-12 * peak)
+    np.testing.assert_allclose(rust_series[STUDY.excitation_column], a, rtol=0, atol=1e-12 * peak)
 
 
 def test_fmpy_jacobi_loop_matches_the_rust_master(rust_series):
-    py = fmpy_coupling.run(FMU_DIR, rust_series["a_g_m_s2"], STEP)
-    for name in fmpy_coupling.PROBES:
+    py = fmpy_coupling.run(STUDY, rust_series[STUDY.excitation_column], STEP)
+    for name in STUDY.signals:
         ref = rust_series[name]
         peak = np.abs(ref).max()
         assert peak > 0, f"{name} is identically zero"
