@@ -245,9 +245,10 @@ impl ParamValue {
             toml::Value::Float(x) => ParamValue::Real(*x),
             toml::Value::String(s) => ParamValue::String(s.clone()),
             other => {
+                let t = other.type_str();
+                let a = if t.starts_with(['a', 'i']) { "an" } else { "a" };
                 return Err(format!(
-                    "a parameter value must be a number, a boolean or a string, got a {}",
-                    other.type_str()
+                    "a parameter value must be a number, a boolean or a string, got {a} {t}"
                 ));
             }
         })
@@ -541,6 +542,131 @@ impl Locator<'_> {
     }
 }
 
+/// The document as a tree of spanned keys and values, read only to name the key a serde error
+/// of the typed reading points at (`toml::de::Error` has a span and a message, no key).
+enum Node {
+    Table(Vec<(Spanned<String>, Spanned<Node>)>),
+    Array(Vec<Spanned<Node>>),
+    Leaf,
+}
+
+impl<'de> Deserialize<'de> for Node {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Node, D::Error> {
+        use serde::de::{MapAccess, SeqAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Node;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a TOML value")
+            }
+            fn visit_bool<E>(self, _: bool) -> Result<Node, E> {
+                Ok(Node::Leaf)
+            }
+            fn visit_i64<E>(self, _: i64) -> Result<Node, E> {
+                Ok(Node::Leaf)
+            }
+            fn visit_u64<E>(self, _: u64) -> Result<Node, E> {
+                Ok(Node::Leaf)
+            }
+            fn visit_f64<E>(self, _: f64) -> Result<Node, E> {
+                Ok(Node::Leaf)
+            }
+            fn visit_str<E>(self, _: &str) -> Result<Node, E> {
+                Ok(Node::Leaf)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Node, A::Error> {
+                let mut items = Vec::new();
+                while let Some(x) = a.next_element()? {
+                    items.push(x);
+                }
+                Ok(Node::Array(items))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<Node, A::Error> {
+                let mut items = Vec::new();
+                while let Some(k) = a.next_key()? {
+                    items.push((k, a.next_value()?));
+                }
+                Ok(Node::Table(items))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Node {
+    /// Every key and value below this node: (span, dotted key).
+    fn places(&self, key: &str, out: &mut Vec<(std::ops::Range<usize>, String)>) {
+        match self {
+            Node::Table(items) => {
+                for (k, v) in items {
+                    let key = match key {
+                        "" => k.get_ref().clone(),
+                        _ => format!("{key}.{}", k.get_ref()),
+                    };
+                    out.push((k.span(), key.clone()));
+                    out.push((v.span(), key.clone()));
+                    v.get_ref().places(&key, out);
+                }
+            }
+            Node::Array(items) => {
+                for (i, v) in items.iter().enumerate() {
+                    let key = format!("{key}[{i}]");
+                    out.push((v.span(), key.clone()));
+                    v.get_ref().places(&key, out);
+                }
+            }
+            Node::Leaf => {}
+        }
+    }
+}
+
+/// Where a serde error of the typed reading points: the innermost key or value of the
+/// document whose span holds `offset` (for "unknown field `x`", the key `x` inside it), as
+/// (offset, dotted key); `None` if no key or value holds `offset`.
+fn key_at(root: &Node, offset: usize, message: &str) -> Option<(usize, String)> {
+    let mut places = Vec::new();
+    root.places("", &mut places);
+    let holds = |s: &std::ops::Range<usize>| s.start <= offset && offset < s.end.max(s.start + 1);
+    let (span, key) = places
+        .iter()
+        .filter(|(s, _)| holds(s))
+        .min_by_key(|(s, k)| (s.end - s.start, usize::MAX - k.len()))?;
+    let unknown = message
+        .strip_prefix("unknown field `")
+        .and_then(|m| m.split_once('`'))
+        .map(|(name, _)| format!("{key}.{name}"));
+    match unknown.and_then(|u| places.iter().find(|(_, k)| *k == u)) {
+        Some((s, k)) => Some((s.start, k.clone())),
+        None => Some((span.start, key.clone())),
+    }
+}
+
+/// A serde message in the words of a study file (keys and tables, numbers and arrays).
+fn plain_message(message: &str) -> String {
+    let mut m = message.trim_end().replace('\n', ": ");
+    for (from, to) in [
+        ("unknown field", "unknown key"),
+        ("missing field", "missing key"),
+        ("unknown variant", "unknown value"),
+        ("expected f64", "expected a number"),
+        ("expected i64", "expected an integer"),
+        ("expected usize", "expected an integer >= 0"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected a table"),
+        (
+            "expected internally tagged enum Distribution",
+            "expected a table",
+        ),
+    ] {
+        m = m.replace(from, to);
+    }
+    if let Some(i) = m.find("expected struct Raw") {
+        m.truncate(i);
+        m.push_str("expected a table");
+    }
+    m
+}
+
 fn parse_port(loc: &Loc, text: &str) -> Result<Port> {
     Port::parse(text).map_err(|e| loc.error(e))
 }
@@ -599,14 +725,24 @@ impl Study {
     pub fn parse(name: &str, text: &str, dir: &Path, fmu_dir: &Path) -> Result<Study> {
         let loc = Locator { file: name, text };
         let raw: RawStudy = toml::from_str(text).map_err(|e| {
-            let place = match e.span() {
-                Some(s) => {
-                    let (l, c) = loc.line_col(s.start);
-                    format!("{name}:{l}:{c}")
-                }
-                None => name.to_string(),
+            let message = plain_message(e.message());
+            let Some(span) = e.span() else {
+                return anyhow!("{name}: {message}");
             };
-            anyhow!("{place}: {}", e.message().trim_end())
+            let (l, c) = loc.line_col(span.start);
+            match toml::from_str::<Node>(text) {
+                Ok(root) => match key_at(&root, span.start, e.message()) {
+                    Some((at, key)) => {
+                        let (l, c) = loc.line_col(at);
+                        anyhow!("{name}:{l}:{c}: {key}: {message}")
+                    }
+                    None => anyhow!("{name}:{l}:{c}: {message}"),
+                },
+                Err(g) if g.message() == e.message() => {
+                    anyhow!("{name}:{l}:{c}: TOML syntax error: {message}")
+                }
+                Err(_) => anyhow!("{name}:{l}:{c}: {message}"),
+            }
         })?;
         let path_of = |s: &str| -> PathBuf {
             let expanded = s.replace(FMU_DIR_PLACEHOLDER, &fmu_dir.display().to_string());
@@ -641,8 +777,11 @@ impl Study {
                     "unit name {EXCITATION:?} is reserved for the excitation"
                 )));
             }
-            if units.iter().any(|v| &v.name == n) {
-                return Err(at.error(format!("unit {n:?} is defined twice")));
+            if let Some(first) = units.iter().find(|v| &v.name == n) {
+                return Err(at.error(format!(
+                    "unit {n:?} is defined twice (first at {})",
+                    first.at
+                )));
             }
             let mut parameters = Vec::new();
             for (k, v) in &u.parameters {
@@ -822,8 +961,11 @@ impl Study {
             if c.is_empty() || ["sample", "status", "error"].contains(&c.as_str()) {
                 return Err(at.error(format!("QoI column {c:?} is empty or reserved")));
             }
-            if qois.iter().any(|o| &o.column == c) {
-                return Err(at.error(format!("QoI column {c:?} is used twice")));
+            if let Some(first) = qois.iter().find(|o| &o.column == c) {
+                return Err(at.error(format!(
+                    "QoI column {c:?} is used twice (first at {})",
+                    first.at
+                )));
             }
             let stat = *q.stat.get_ref();
             let sat = loc.at(&q.stat, &format!("{key}.stat"));
@@ -910,20 +1052,30 @@ impl Study {
                             target.var
                         )));
                     }
-                    if inputs.iter().any(|o| o.target == target) {
-                        return Err(tat.error(format!("{target} is an uncertain input twice")));
+                    if let Some(first) = inputs.iter().find(|o| o.target == target) {
+                        return Err(tat.error(format!(
+                            "{target} is an uncertain input twice (first at {})",
+                            first.at
+                        )));
                     }
                     let (column, cat) = match &inp.column {
                         Some(col) => (col.get_ref().clone(), loc.at(col, &format!("{key}.column"))),
                         None => (target.var.clone(), tat.clone()),
                     };
-                    if column.is_empty()
-                        || ["sample", "status", "error"].contains(&column.as_str())
-                        || inputs.iter().any(|o| o.column == column)
-                        || qois.iter().any(|q| q.column == column)
-                    {
+                    let taken = if column.is_empty() {
+                        Some("empty".to_string())
+                    } else if ["sample", "status", "error"].contains(&column.as_str()) {
+                        Some("reserved (sample, status, error)".to_string())
+                    } else if let Some(o) = inputs.iter().find(|o| o.column == column) {
+                        Some(format!("already the column of the input at {}", o.at))
+                    } else {
+                        qois.iter()
+                            .find(|q| q.column == column)
+                            .map(|q| format!("already the column of the QoI at {}", q.at))
+                    };
+                    if let Some(why) = taken {
                         return Err(cat.error(format!(
-                            "column {column:?} is empty, reserved, or already a column"
+                            "results column {column:?} is {why}; each input needs a column of its own"
                         )));
                     }
                     let dat = loc.at(&inp.distribution, &format!("{key}.distribution"));
@@ -997,10 +1149,15 @@ impl Study {
                         .as_ref()
                         .is_some_and(|c| c.inputs.iter().any(|i| &i.column == k.get_ref()));
                     if !known {
+                        let names: Vec<&str> = campaign
+                            .iter()
+                            .flat_map(|c| &c.inputs)
+                            .map(|i| i.column.as_str())
+                            .collect();
                         return Err(loc
                             .at(k, &format!("surrogate.reference.total.{}", k.get_ref()))
                             .error(format!(
-                                "{:?} is not an input column of the campaign",
+                                "{:?} is not an input column of the campaign (the input columns are {names:?})",
                                 k.get_ref()
                             )));
                     }

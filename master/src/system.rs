@@ -95,13 +95,19 @@ pub struct System {
 
 /// The closest names to `name` among `names`, best first (at most three).
 pub fn closest<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    // Also without case and punctuation, so that "ag" finds "a_g" and "x1" finds "x[1]".
+    let plain = |s: &str| -> String {
+        s.chars()
+            .filter(|c| c.is_alphanumeric())
+            .flat_map(char::to_lowercase)
+            .collect()
+    };
+    let score = |n: &str| {
+        strsim::jaro_winkler(&name.to_lowercase(), &n.to_lowercase())
+            .max(strsim::jaro_winkler(&plain(name), &plain(n)))
+    };
     let mut scored: Vec<(f64, &str)> = names
-        .map(|n| {
-            (
-                strsim::jaro_winkler(&name.to_lowercase(), &n.to_lowercase()),
-                n,
-            )
-        })
+        .map(|n| (score(n), n))
         .filter(|(s, _)| *s >= 0.7)
         .collect();
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -182,8 +188,14 @@ impl<'a> Resolver<'a> {
         self.study.units.iter().position(|u| u.name == name)
     }
 
-    /// The variable `port` of a unit (not the excitation), or an error naming the closest.
-    fn variable(&mut self, at: &Loc, port: &Port) -> Option<(usize, &'a Variable)> {
+    /// The variable `port` of a unit (not the excitation), or an error naming the closest
+    /// (or, when none is close, the variables of the causalities `wanted`).
+    fn variable(
+        &mut self,
+        at: &Loc,
+        port: &Port,
+        wanted: &[Causality],
+    ) -> Option<(usize, &'a Variable)> {
         let u = self.unit(&port.unit)?;
         let md = self.mds[u];
         match md.variable(&port.var) {
@@ -191,7 +203,14 @@ impl<'a> Resolver<'a> {
             Err(_) => {
                 let near = closest(&port.var, md.variables.iter().map(|v| v.name.as_str()));
                 let hint = if near.is_empty() {
-                    format!("it has {} variables", md.variables.len())
+                    let kinds: Vec<&str> = wanted.iter().map(|c| causality_name(*c)).collect();
+                    let names: Vec<String> = md
+                        .variables
+                        .iter()
+                        .filter(|v| wanted.contains(&v.causality))
+                        .map(|v| format!("{:?}", v.name))
+                        .collect();
+                    format!("its {}s are {}", kinds.join("s and "), names.join(", "))
                 } else {
                     format!(
                         "closest: {}",
@@ -221,18 +240,17 @@ impl<'a> Resolver<'a> {
         if allowed.contains(&v.causality) {
             return true;
         }
-        let names: Vec<&str> = allowed.iter().map(|c| causality_name(*c)).collect();
+        let with_article = |c: Causality| {
+            let a = match c {
+                Causality::Input | Causality::Output | Causality::Independent => "an",
+                _ => "a",
+            };
+            format!("{a} {}", causality_name(c))
+        };
+        let names: Vec<String> = allowed.iter().map(|c| with_article(*c)).collect();
         self.errors.push(format!(
-            "{at}: {port} is {} {}, but {role} must be {}",
-            if matches!(
-                v.causality,
-                Causality::Input | Causality::Output | Causality::Independent
-            ) {
-                "an"
-            } else {
-                "a"
-            },
-            causality_name(v.causality),
+            "{at}: {port} is {}, but {role} must be {}",
+            with_article(v.causality),
             names.join(" or ")
         ));
         false
@@ -274,7 +292,14 @@ impl<'a> Resolver<'a> {
             (VariableType::Boolean { .. }, ParamValue::Bool(b)) => TypedValue::Boolean(*b),
             (VariableType::String { .. }, ParamValue::String(s)) => TypedValue::String(s.clone()),
             (t, _) => {
-                self.errors.push(bad(&format!("of type {}", t.name())));
+                let takes = match t {
+                    VariableType::Real { .. } => "a number",
+                    VariableType::Integer { .. } | VariableType::Enumeration { .. } => "an integer",
+                    VariableType::Boolean { .. } => "true or false",
+                    VariableType::String { .. } => "a string",
+                };
+                self.errors
+                    .push(bad(&format!("of type {} and takes {takes}", t.name())));
                 return None;
             }
         };
@@ -353,7 +378,7 @@ impl System {
         for (u, spec) in study.units.iter().enumerate() {
             for p in &spec.parameters {
                 let port = Port::new(&spec.name, &p.var);
-                let Some((_, v)) = r.variable(&p.at, &port) else {
+                let Some((_, v)) = r.variable(&p.at, &port, &[Causality::Parameter]) else {
                     continue;
                 };
                 if !r.expect(
@@ -361,7 +386,7 @@ impl System {
                     &port,
                     v,
                     &[Causality::Parameter],
-                    "a parameter set by the study",
+                    "a variable set by the study or --set",
                 ) {
                     continue;
                 }
@@ -387,31 +412,31 @@ impl System {
                         from.var
                     ));
                 }
-            } else if let Some((_, v)) = r.variable(at, from) {
-                if r.expect(
+            } else if let Some((_, v)) = r.variable(at, from, &[Causality::Output])
+                && r.expect(
                     at,
                     from,
                     v,
                     &[Causality::Output],
                     "the source of a connection",
-                ) {
-                    r.expect_real(at, from, v, "a connected variable");
-                }
+                )
+            {
+                r.expect_real(at, from, v, "a connected variable");
             }
             if to.unit == EXCITATION {
                 r.errors.push(format!("{at}: the excitation has no inputs"));
                 continue;
             }
-            if let Some((_, v)) = r.variable(at, to) {
-                if r.expect(
+            if let Some((_, v)) = r.variable(at, to, &[Causality::Input])
+                && r.expect(
                     at,
                     to,
                     v,
                     &[Causality::Input],
                     "the destination of a connection",
-                ) {
-                    r.expect_real(at, to, v, "a connected variable");
-                }
+                )
+            {
+                r.expect_real(at, to, v, "a connected variable");
             }
             if let Some((_, first)) = fed.iter().find(|(p, _)| p == to) {
                 r.errors
@@ -445,16 +470,18 @@ impl System {
                         port.var
                     ));
                 }
-            } else if let Some((_, v)) = r.variable(at, port) {
-                if r.expect(
-                    at,
-                    port,
-                    v,
-                    &[Causality::Output, Causality::CalculatedParameter],
-                    "a recorded signal",
-                ) {
-                    r.expect_real(at, port, v, "a recorded signal");
-                }
+            } else if let Some((_, v)) = r.variable(
+                at,
+                port,
+                &[Causality::Output, Causality::CalculatedParameter],
+            ) && r.expect(
+                at,
+                port,
+                v,
+                &[Causality::Output, Causality::CalculatedParameter],
+                "a recorded signal",
+            ) {
+                r.expect_real(at, port, v, "a recorded signal");
             }
         }
         let signal_unit = |column: &str| -> String {
@@ -508,7 +535,7 @@ impl System {
                 });
                 continue;
             }
-            let Some((u, v)) = r.variable(at, port) else {
+            let Some((u, v)) = r.variable(at, port, &[Causality::Parameter]) else {
                 continue;
             };
             if !r.expect(at, port, v, &[Causality::Parameter], "an uncertain input") {
@@ -546,7 +573,11 @@ impl System {
         }
         let mut parameter_table = Vec::new();
         for (u, spec) in study.units.iter().enumerate() {
-            for v in r.mds[u].variables.iter().filter(|v| v.causality == Causality::Parameter) {
+            for v in r.mds[u]
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Parameter)
+            {
                 let set = spec.parameters.iter().rev().find(|p| p.var == v.name);
                 let value = match set {
                     Some(p) => p.value.to_string(),
@@ -562,7 +593,11 @@ impl System {
                     format!("{}.{}", spec.name, v.name),
                     value,
                     v.unit().unwrap_or("").to_string(),
-                    if lo.is_some() || hi.is_some() { range_text(lo, hi) } else { String::new() },
+                    if lo.is_some() || hi.is_some() {
+                        range_text(lo, hi)
+                    } else {
+                        String::new()
+                    },
                     source.to_string(),
                 ]);
             }
@@ -639,7 +674,10 @@ impl System {
         }
         let _ = writeln!(t, "\nparameters:");
         for [name, value, unit, range, source] in &self.parameter_table {
-            let _ = writeln!(t, "  {name:<36} = {value:<20} {unit:<10} {range:<12} {source}");
+            let _ = writeln!(
+                t,
+                "  {name:<36} = {value:<20} {unit:<10} {range:<12} {source}"
+            );
         }
         let e = &s.excitation;
         let _ = writeln!(
