@@ -53,11 +53,13 @@ fn the_surrogate_reads_inputs_and_qois_from_the_campaign() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let r: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("surrogate_report.json")).unwrap(),
-    )
-    .unwrap();
-    assert_eq!(r["inputs"], serde_json::json!(["intensity", "V_max", "L_c", "M"]));
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("surrogate_report.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        r["inputs"],
+        serde_json::json!(["intensity", "V_max", "L_c", "M"])
+    );
     let kinds: Vec<&str> = r["marginals"]
         .as_array()
         .unwrap()
@@ -80,10 +82,17 @@ fn the_surrogate_reads_inputs_and_qois_from_the_campaign() {
         .map(|q| q["name"].as_str().unwrap())
         .collect();
     assert_eq!(qois, ["qoi_mean_abs_x1", "qoi_mean_abs_f"]);
-    assert_eq!((r["ok_runs"].as_u64(), r["train_runs"].as_u64()), (Some(30), Some(24)));
+    assert_eq!(
+        (r["ok_runs"].as_u64(), r["train_runs"].as_u64()),
+        (Some(30), Some(24))
+    );
     // Fig. 8 labels its panels from the study: input labels with units, QoI labels.
     let fig8 = std::fs::read_to_string(out.join("fig8_histograms.svg")).unwrap();
-    for text in ["ground-motion intensity", "damper high coil voltage", "mean |x1|"] {
+    for text in [
+        "ground-motion intensity",
+        "damper high coil voltage",
+        "mean |x1|",
+    ] {
         assert!(fig8.contains(text), "Fig. 8 lacks {text:?}");
     }
 }
