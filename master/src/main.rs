@@ -70,6 +70,13 @@ struct StudyArgs {
     /// (studies/paper.toml, built in).
     #[arg(long)]
     study: Option<PathBuf>,
+    #[command(flatten)]
+    units: UnitArgs,
+}
+
+/// How a study's units are found and set.
+#[derive(Args, Clone)]
+struct UnitArgs {
     /// Set a parameter: `unit.parameter=value` (an FMU parameter, or excitation.intensity /
     /// excitation.tail / excitation.duration). Repeatable; later ones win.
     #[arg(long = "set", value_name = "UNIT.PARAMETER=VALUE")]
@@ -147,15 +154,8 @@ struct CampaignArgs {
 struct CheckArgs {
     /// The study file.
     file: PathBuf,
-    /// Set a parameter (as for `srths run`).
-    #[arg(long = "set", value_name = "UNIT.PARAMETER=VALUE")]
-    sets: Vec<String>,
-    /// Check against the FMUs or the in-process models.
-    #[arg(long, value_enum, default_value = "fmu")]
-    backend: BackendArg,
-    /// The folder `{fmu_dir}` stands for.
-    #[arg(long, env = "SRTHS_FMU_DIR", default_value = DEFAULT_FMU_DIR)]
-    fmu_dir: PathBuf,
+    #[command(flatten)]
+    units: UnitArgs,
 }
 
 #[derive(Args)]
@@ -200,19 +200,19 @@ fn backend_kind(b: BackendArg) -> BackendKind {
     }
 }
 
-fn load_study(path: Option<&Path>, fmu_dir: &Path, sets: &[String]) -> Result<Study> {
+fn load_study(path: Option<&Path>, u: &UnitArgs) -> Result<Study> {
     let mut study = match path {
-        Some(p) => Study::read(p, fmu_dir)?,
-        None => Study::default_study(fmu_dir)?,
+        Some(p) => Study::read(p, &u.fmu_dir)?,
+        None => Study::default_study(&u.fmu_dir)?,
     };
-    study.apply_sets(sets)?;
+    study.apply_sets(&u.sets)?;
     Ok(study)
 }
 
 /// The study of a run or campaign with the command-line overrides applied, opened.
 fn session(c: &Common) -> Result<Session> {
     let a = &c.study;
-    let mut study = load_study(a.study.as_deref(), &a.fmu_dir, &a.sets)?;
+    let mut study = load_study(a.study.as_deref(), &a.units)?;
     let e = &mut study.excitation;
     if let Some(r) = &c.record {
         e.record = RecordSource::File(r.clone());
@@ -237,7 +237,7 @@ fn session(c: &Common) -> Result<Session> {
         }
     }
     study.apply_sets(&sets)?;
-    let s = Session::open(study, backend_kind(a.backend))?;
+    let s = Session::open(study, backend_kind(a.units.backend))?;
     for w in &s.system.warnings {
         eprintln!("srths: warning: {w}");
     }
@@ -346,8 +346,8 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
 }
 
 fn check(a: &CheckArgs) -> Result<()> {
-    let study = load_study(Some(&a.file), &a.fmu_dir, &a.sets)?;
-    let s = Session::open(study, backend_kind(a.backend))?;
+    let study = load_study(Some(&a.file), &a.units)?;
+    let s = Session::open(study, backend_kind(a.units.backend))?;
     print!("{}", s.system.table());
     println!("\nstudy {} is valid", a.file.display());
     Ok(())

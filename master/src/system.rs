@@ -614,6 +614,11 @@ impl System {
         })
     }
 
+    /// The position of the QoI `column` in the study (and in a run's QoI values).
+    pub fn qoi_index(&self, column: &str) -> Option<usize> {
+        self.study.qois.iter().position(|q| q.column == column)
+    }
+
     /// The parameter assignments of one campaign sample (`values` in input order) on top of
     /// the study's; excitation parameters are not among them (see [`System::excitation_for`]).
     pub fn assignments(&self, values: &[f64]) -> Vec<Assignment> {

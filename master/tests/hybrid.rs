@@ -17,13 +17,7 @@ fn paper(kind: BackendKind, sets: &[&str]) -> Session {
 }
 
 fn qoi(s: &Session, out: &srths::run::RunOutput, column: &str) -> f64 {
-    let i = s
-        .system
-        .study
-        .qois
-        .iter()
-        .position(|q| q.column == column)
-        .unwrap();
+    let i = s.system.qoi_index(column).unwrap();
     out.qois[i]
 }
 

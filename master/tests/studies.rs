@@ -44,10 +44,7 @@ fn run(s: &Session) -> RunOutput {
 fn qoi(s: &Session, out: &RunOutput, column: &str) -> f64 {
     let i = s
         .system
-        .study
-        .qois
-        .iter()
-        .position(|q| q.column == column)
+        .qoi_index(column)
         .unwrap_or_else(|| panic!("{} has no QoI {column}", s.system.study.source));
     out.qois[i]
 }
