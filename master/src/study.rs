@@ -28,6 +28,8 @@ pub const DEFAULT_STUDY_NAME: &str = "studies/paper.toml (built in)";
 /// The name of the excitation's own unit: output `a_g` (m/s^2), parameters `intensity` (1),
 /// `tail` (s) and `duration` (s).
 pub const EXCITATION: &str = "excitation";
+/// The name of the built-in El Centro 1940 N-S record in a study's `excitation.record`.
+pub const BUILT_IN_RECORD: &str = "builtin:elcentro_1940_ns";
 /// Parameters of the excitation unit that a campaign or `--set` may change.
 pub const EXCITATION_PARAMETERS: [&str; 3] = ["intensity", "tail", "duration"];
 /// Placeholder in a unit's `fmu` path for the FMU folder (`--fmu-dir`, `$SRTHS_FMU_DIR`, or
@@ -833,7 +835,14 @@ impl Study {
         let ex_at = loc.section("excitation");
         let record = match ex.and_then(|e| e.record.as_ref()) {
             None => RecordSource::BuiltIn,
-            Some(r) if r.get_ref() == "builtin:elcentro_1940_ns" => RecordSource::BuiltIn,
+            Some(r) if r.get_ref() == BUILT_IN_RECORD => RecordSource::BuiltIn,
+            Some(r) if r.get_ref().starts_with("builtin:") => {
+                return Err(loc.at(r, "excitation.record").error(format!(
+                    "unknown built-in record {:?} (the built-in record is {BUILT_IN_RECORD:?}; \
+                     anything else is a file path)",
+                    r.get_ref()
+                )));
+            }
             Some(r) => RecordSource::File(path_of(r.get_ref())),
         };
         let format = match ex.and_then(|e| e.format.as_ref()) {

@@ -542,3 +542,16 @@ fn a_reference_index_of_an_unknown_input() {
          campaign (the input columns are [\"L_b\", \"L_c\", \"M\", \"Z\", \"K_xa\", \"K_wa\"])",
     );
 }
+
+#[test]
+fn an_unknown_built_in_record() {
+    assert_error(
+        &edited(
+            "record = \"builtin:elcentro_1940_ns\"",
+            "record = \"builtin:kobe_1995\"",
+        ),
+        &[],
+        "study.toml:38:10: excitation.record: unknown built-in record \"builtin:kobe_1995\" \
+         (the built-in record is \"builtin:elcentro_1940_ns\"; anything else is a file path)",
+    );
+}
