@@ -191,6 +191,7 @@ fn campaign_seconds(session: &Session, n: usize, workers: usize) -> (f64, f64, f
                 design,
                 workers,
                 progress: false,
+                shard: None,
             };
             let start = Instant::now();
             let (c0, s0) = (process_cpu(), host_steal());

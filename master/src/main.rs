@@ -29,8 +29,9 @@ enum Command {
     /// summary.
     Run(RunArgs),
     /// The study's campaign: one hybrid run per design sample (resumable: rerun the same
-    /// command after an interruption).
-    Campaign(CampaignArgs),
+    /// command after an interruption); `--shard K/N` runs one shard of it, `merge`, `status`
+    /// and `slurm` handle sharded campaigns.
+    Campaign(Box<CampaignCli>),
     /// PCE and Kriging surrogates of a campaign's QoIs, validation, Sobol' indices and
     /// densities; inputs, distributions and QoIs come from the campaign's campaign.json.
     Surrogate(SurrogateCli),
@@ -130,6 +131,65 @@ struct RunArgs {
 }
 
 #[derive(Args)]
+#[command(args_conflicts_with_subcommands = true)]
+struct CampaignCli {
+    #[command(subcommand)]
+    command: Option<CampaignCommand>,
+    #[command(flatten)]
+    run: CampaignArgs,
+}
+
+#[derive(Subcommand)]
+enum CampaignCommand {
+    /// Joins the shards of a campaign folder into its results.csv (byte for byte the file of
+    /// an unsharded run), after checking that every shard has the campaign's settings;
+    /// reports missing and failed samples by index.
+    Merge {
+        /// The campaign folder.
+        dir: PathBuf,
+    },
+    /// Done, failed and missing samples per shard and overall, throughput and ETA.
+    Status {
+        /// The campaign folder.
+        dir: PathBuf,
+    },
+    /// Writes (and with --submit, submits) a Slurm job array running the campaign in shards,
+    /// and a merge job that depends on it.
+    Slurm(Box<SlurmArgs>),
+}
+
+#[derive(Args)]
+struct SlurmArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Number of samples (default: the study's).
+    #[arg(long)]
+    samples: Option<usize>,
+    /// Seed of the design (default: the study's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// The campaign folder, on a file system every node sees (scripts in OUT/slurm/).
+    #[arg(long, default_value = "srths-campaign")]
+    out: PathBuf,
+    /// Number of array tasks, one shard each.
+    #[arg(long)]
+    tasks: usize,
+    /// CPUs per array task (its campaign workers).
+    #[arg(long, default_value_t = 1)]
+    cpus_per_task: usize,
+    /// Slurm partition (sbatch --partition).
+    #[arg(long)]
+    partition: Option<String>,
+    /// Time limit per array task (sbatch --time, e.g. 00:30:00).
+    #[arg(long)]
+    time: Option<String>,
+    /// Submit the array and the merge job with sbatch and print their job ids (rerun after
+    /// failures to resubmit only the unfinished shards).
+    #[arg(long)]
+    submit: bool,
+}
+
+#[derive(Args)]
 struct CampaignArgs {
     #[command(flatten)]
     common: Common,
@@ -148,6 +208,10 @@ struct CampaignArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Run only shard K of N (0 <= K < N): the samples s with s mod N = K, into
+    /// OUT/shards/K-of-N.csv (merge the shards with `srths campaign merge OUT`).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
 }
 
 #[derive(Args)]
@@ -330,10 +394,18 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
         design,
         workers,
         progress: !a.quiet,
+        shard: a
+            .shard
+            .as_deref()
+            .map(campaign::shard::Shard::parse)
+            .transpose()?,
     };
     let r = campaign::run_campaign(s.backend.as_ref(), &spec, &a.out)?;
     println!(
-        "{} samples ({} resumed): {} ok, {} failed; {:.1} s on {} workers; results in {}",
+        "{}{} samples ({} resumed): {} ok, {} failed; {:.1} s on {} workers; results in {}",
+        spec.shard
+            .map(|s| format!("shard {s}: "))
+            .unwrap_or_default(),
         r.n_samples,
         r.resumed,
         r.n_ok,
@@ -342,6 +414,88 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
         r.workers,
         r.results.display()
     );
+    Ok(())
+}
+
+fn slurm(a: &SlurmArgs) -> Result<()> {
+    let mut s = session(&a.common)?;
+    let c =
+        s.system.study.campaign.as_mut().with_context(|| {
+            format!("study {} has no [campaign] section", s.system.study.source)
+        })?;
+    if let Some(n) = a.samples {
+        c.samples = n;
+    }
+    if let Some(seed) = a.seed {
+        c.seed = seed;
+    }
+    let design = campaign::design::design(c);
+    let settings = CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design)?;
+    // The options every array task repeats (the study and the FMUs are the job's copies).
+    let mut forward: Vec<String> = Vec::new();
+    let c = &a.common;
+    for set in &c.study.units.sets {
+        forward.extend(["--set".into(), set.clone()]);
+    }
+    let pairs = [
+        ("--intensity", c.intensity.map(|x| x.to_string())),
+        ("--tail", c.tail.map(|x| x.to_string())),
+        ("--duration", c.duration.map(|x| x.to_string())),
+        ("--samples", a.samples.map(|x| x.to_string())),
+        ("--seed", a.seed.map(|x| x.to_string())),
+    ];
+    for (flag, v) in pairs {
+        if let Some(v) = v {
+            forward.extend([flag.into(), v]);
+        }
+    }
+    if c.study.units.backend == BackendArg::Rust {
+        forward.extend(["--backend".into(), "rust".into()]);
+    }
+    let job = srths::campaign::slurm::SlurmJob {
+        study_file: c.study.study.clone(),
+        fmu_dir: c.study.units.fmu_dir.clone(),
+        system: &s.system,
+        settings: &settings,
+        forward,
+        tasks: a.tasks,
+        cpus_per_task: a.cpus_per_task,
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        out: a.out.clone(),
+    };
+    let scripts = srths::campaign::slurm::write_job(&job)?;
+    println!(
+        "wrote {} and {}",
+        scripts.array.display(),
+        scripts.merge.display()
+    );
+    if a.submit {
+        let ids = srths::campaign::slurm::submit(&a.out, &scripts)?;
+        println!("{ids}");
+    } else {
+        println!(
+            "submit with: srths campaign slurm ... --submit (or sbatch {} then sbatch --dependency=afterok:<array id> {})",
+            scripts.array.display(),
+            scripts.merge.display()
+        );
+    }
+    Ok(())
+}
+
+fn merge(dir: &Path) -> Result<()> {
+    let r = srths::campaign::merge::merge(dir)?;
+    println!(
+        "{} samples of {} shards merged: {} ok, {} failed; results in {}",
+        r.samples,
+        r.shards,
+        r.n_ok,
+        r.failed.len(),
+        r.results.display()
+    );
+    for (s, reason) in &r.failed {
+        println!("  sample {s} failed: {reason}");
+    }
     Ok(())
 }
 
@@ -378,7 +532,14 @@ fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => run(a),
-        Command::Campaign(a) => campaign_cmd(a),
+        Command::Campaign(c) => match &c.command {
+            None => campaign_cmd(&c.run),
+            Some(CampaignCommand::Merge { dir }) => merge(dir),
+            Some(CampaignCommand::Status { dir }) => {
+                srths::campaign::merge::status(dir).map(|t| print!("{t}"))
+            }
+            Some(CampaignCommand::Slurm(a)) => slurm(a),
+        },
         Command::Surrogate(a) => surrogate(a),
         Command::Compare { reports } => srths_uq::compare_reports(reports)
             .map(|t| print!("{t}"))

@@ -36,6 +36,7 @@ fn spec(s: &Session, design: Vec<Vec<f64>>, workers: usize) -> CampaignSpec<'_> 
         design,
         workers,
         progress: false,
+        shard: None,
     }
 }
 

@@ -3,22 +3,22 @@
 //! inverse CDF.
 
 use crate::study::{CampaignStudy, Design};
+use srths_uq::Distribution;
 
 /// The design of a campaign: `samples` rows of the inputs (SI, in study order).
 pub fn design(c: &CampaignStudy) -> Vec<Vec<f64>> {
-    let d = c.inputs.len();
-    let unit = match c.design {
-        Design::Lhs => srths_uq::latin_hypercube(c.samples, d, c.seed),
-        Design::MonteCarlo => srths_uq::lhs::monte_carlo(c.samples, d, c.seed),
+    let d: Vec<Distribution> = c.inputs.iter().map(|i| i.distribution).collect();
+    design_of(c.design, c.samples, c.seed, &d)
+}
+
+/// `samples` rows of inputs with the distributions `d`, from the unit-cube points of `kind`.
+pub fn design_of(kind: Design, samples: usize, seed: u64, d: &[Distribution]) -> Vec<Vec<f64>> {
+    let unit = match kind {
+        Design::Lhs => srths_uq::latin_hypercube(samples, d.len(), seed),
+        Design::MonteCarlo => srths_uq::lhs::monte_carlo(samples, d.len(), seed),
     };
     unit.iter()
-        .map(|p| {
-            c.inputs
-                .iter()
-                .zip(p)
-                .map(|(i, &p)| i.distribution.inv_cdf(p))
-                .collect()
-        })
+        .map(|p| d.iter().zip(p).map(|(d, &p)| d.inv_cdf(p)).collect())
         .collect()
 }
 

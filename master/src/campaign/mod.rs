@@ -3,7 +3,10 @@
 //! finishes; resumable after a kill; the settings recorded in a JSON file beside it.
 
 pub mod design;
+pub mod merge;
 pub mod results_file;
+pub mod shard;
+pub mod slurm;
 pub mod surrogate;
 
 use crate::backend::Backend;
@@ -248,12 +251,14 @@ pub struct CampaignSpec<'a> {
     pub workers: usize,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Run only this shard of the design (its own results file in `shards/`).
+    pub shard: Option<shard::Shard>,
 }
 
 /// How a campaign went.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CampaignSummary {
-    /// Samples in the design.
+    /// Samples this invocation is responsible for (the design, or the shard's share of it).
     pub n_samples: usize,
     /// Samples already in the results file when this invocation started.
     pub resumed: usize,
@@ -317,7 +322,7 @@ fn run_sample(
     )
 }
 
-fn read_json(json: &Path) -> Result<Option<serde_json::Value>> {
+pub(crate) fn read_json(json: &Path) -> Result<Option<serde_json::Value>> {
     match std::fs::read_to_string(json) {
         Ok(text) => Ok(Some(serde_json::from_str(&text).with_context(|| {
             format!("campaign file {} is not valid JSON", json.display())
@@ -327,7 +332,25 @@ fn read_json(json: &Path) -> Result<Option<serde_json::Value>> {
     }
 }
 
-fn write_json_atomically(path: &Path, value: &serde_json::Value) -> Result<()> {
+/// Compares the settings recorded in the campaign file `json` (if it exists) with `settings`;
+/// an error names what changed. True when the file exists (and agrees).
+fn check_settings(json: &Path, settings: &serde_json::Value) -> Result<bool> {
+    let Some(old) = read_json(json)? else {
+        return Ok(false);
+    };
+    let mut diff = Vec::new();
+    json_differences("", &old["settings"], settings, &mut diff);
+    if !diff.is_empty() {
+        bail!(
+            "{} holds a campaign with other settings; use another output folder, or the recorded settings. What changed:\n  {}",
+            json.display(),
+            diff.join("\n  ")
+        );
+    }
+    Ok(true)
+}
+
+pub(crate) fn write_json_atomically(path: &Path, value: &serde_json::Value) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
     serde_json::to_writer_pretty(&mut tmp, value)?;
@@ -352,31 +375,7 @@ pub fn run_campaign(
         bail!("workers must be at least 1");
     }
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let json = dir.join(CAMPAIGN_JSON);
-    let csv_path = dir.join(RESULTS_CSV);
     let settings = serde_json::to_value(&spec.settings)?;
-    match read_json(&json)? {
-        Some(old) => {
-            let mut diff = Vec::new();
-            json_differences("", &old["settings"], &settings, &mut diff);
-            if !diff.is_empty() {
-                bail!(
-                    "{} holds a campaign with other settings; use another output folder, or the recorded settings. What changed:\n  {}",
-                    json.display(),
-                    diff.join("\n  ")
-                );
-            }
-        }
-        None => {
-            if csv_path.exists() {
-                bail!(
-                    "{} exists without {}: refusing to resume a campaign of unknown settings",
-                    csv_path.display(),
-                    json.display()
-                );
-            }
-        }
-    }
     let record = |status: serde_json::Value| {
         serde_json::json!({
             "study": spec.study_source,
@@ -385,20 +384,63 @@ pub fn run_campaign(
             "status": status,
         })
     };
-    write_json_atomically(&json, &record(serde_json::json!({ "completed": false })))?;
+    let (json, csv_path) = match spec.shard {
+        None => (dir.join(CAMPAIGN_JSON), dir.join(RESULTS_CSV)),
+        Some(s) => {
+            // A shard runs only against the campaign's settings: the first shard to start
+            // records them in campaign.json, every other one (and every resume) compares.
+            let campaign = dir.join(CAMPAIGN_JSON);
+            check_settings(&campaign, &settings)?;
+            if !campaign.exists() {
+                write_json_atomically(
+                    &campaign,
+                    &record(serde_json::json!({ "completed": false, "shards": s.count })),
+                )?;
+            }
+            let shards = dir.join(shard::SHARDS_DIR);
+            std::fs::create_dir_all(&shards)
+                .with_context(|| format!("cannot create {}", shards.display()))?;
+            (shards.join(s.json_name()), shards.join(s.csv_name()))
+        }
+    };
+    if !check_settings(&json, &settings)? && csv_path.exists() {
+        bail!(
+            "{} exists without {}: refusing to resume a campaign of unknown settings",
+            csv_path.display(),
+            json.display()
+        );
+    }
+    let started = read_json(&json)?
+        .and_then(|v| v["status"]["started_unix_s"].as_f64())
+        .unwrap_or_else(shard::unix_now);
+    let status = |mut s: serde_json::Value| {
+        s["started_unix_s"] = serde_json::json!(started);
+        if let Some(sh) = spec.shard {
+            s["shard"] = serde_json::json!({ "index": sh.index, "count": sh.count });
+        }
+        record(s)
+    };
+    write_json_atomically(&json, &status(serde_json::json!({ "completed": false })))?;
 
     let mut results = ResultsFile::open(&csv_path, &spec.settings.results_columns, &spec.design)?;
     let nominal = Excitation::new(spec.record, &spec.system.excitation_for(None))?;
     let shared = (Arc::new(nominal.accel.clone()), nominal.record_samples());
     let probes = qoi_signals(spec.system);
+    let mine: Vec<usize> = (0..spec.design.len())
+        .filter(|&s| spec.shard.is_none_or(|sh| sh.owns(s)))
+        .collect();
+    if let Some(s) = results.finished().find(|s| !mine.contains(s)) {
+        bail!(
+            "{}: sample {s} does not belong to this shard",
+            csv_path.display()
+        );
+    }
     let resumed = results.len();
     let done: std::collections::BTreeSet<usize> = results.finished().collect();
-    let todo: Vec<usize> = (0..spec.design.len())
-        .filter(|s| !done.contains(s))
-        .collect();
+    let todo: Vec<usize> = mine.iter().copied().filter(|s| !done.contains(s)).collect();
 
     let bar = if spec.progress {
-        let bar = indicatif::ProgressBar::new(spec.design.len() as u64);
+        let bar = indicatif::ProgressBar::new(mine.len() as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{elapsed_precise} [{bar:40}] {pos}/{len} runs, ETA {eta} {msg}",
@@ -481,19 +523,15 @@ pub fn run_campaign(
     });
     outcome?;
     bar.finish_and_clear();
-    if results.len() != spec.design.len() {
-        bail!(
-            "only {} of {} samples finished",
-            results.len(),
-            spec.design.len()
-        );
+    if results.len() != mine.len() {
+        bail!("only {} of {} samples finished", results.len(), mine.len());
     }
     let n_failed = results.failed();
     results.finalize()?;
     let summary = CampaignSummary {
-        n_samples: spec.design.len(),
+        n_samples: mine.len(),
         resumed,
-        n_ok: spec.design.len() - n_failed,
+        n_ok: mine.len() - n_failed,
         n_failed,
         wall_time_s: start.elapsed().as_secs_f64(),
         workers,
@@ -501,7 +539,7 @@ pub fn run_campaign(
     };
     write_json_atomically(
         &json,
-        &record(serde_json::json!({
+        &status(serde_json::json!({
             "completed": true,
             "n_ok": summary.n_ok,
             "n_failed": summary.n_failed,

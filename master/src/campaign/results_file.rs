@@ -77,6 +77,73 @@ fn encode_line(fields: &[String]) -> Result<Vec<u8>> {
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
 }
 
+/// Reads the complete rows of the results file `path` (none if it is missing) for a campaign of
+/// `design.len()` samples with the columns `header`: the rows by sample index, as their CSV
+/// fields, and the length of the file up to its last complete line (a last line without its
+/// newline, a write torn by a kill, is not read). Every row must belong to the design (same
+/// sample index, the same input values as text), else the campaign refuses to resume.
+pub fn read_rows(
+    path: &Path,
+    header: &[String],
+    design: &[Vec<f64>],
+) -> Result<(BTreeMap<usize, Vec<String>>, usize)> {
+    let n_inputs = design.first().map(Vec::len).unwrap_or(0);
+    let name = path.display();
+    let mut rows = BTreeMap::new();
+    let existing = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => return Err(e).with_context(|| format!("cannot read results {name}")),
+    };
+    let complete = match existing.iter().rposition(|&b| b == b'\n') {
+        Some(i) => i + 1,
+        None => 0,
+    };
+    if complete > 0 {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .from_reader(&existing[..complete]);
+        let found = reader
+            .headers()
+            .with_context(|| format!("results {name}: unreadable header"))?;
+        if found.iter().ne(header.iter().map(String::as_str)) {
+            bail!(
+                "results {name}: header {:?} is not the campaign header {header:?}",
+                found.iter().collect::<Vec<_>>()
+            );
+        }
+        for (i, record) in reader.records().enumerate() {
+            let line = i + 2;
+            let record = record.with_context(|| format!("results {name}, line {line}"))?;
+            let fields: Vec<String> = record.iter().map(String::from).collect();
+            if fields.len() != header.len() {
+                bail!("results {name}, line {line}: {} fields", fields.len());
+            }
+            let sample: usize = fields[0].parse().with_context(|| {
+                format!(
+                    "results {name}, line {line}: bad sample index {:?}",
+                    fields[0]
+                )
+            })?;
+            let Some(inputs) = design.get(sample) else {
+                bail!(
+                    "results {name}, line {line}: sample {sample} is outside this campaign's {} samples",
+                    design.len()
+                );
+            };
+            if (0..n_inputs).any(|j| fields[1 + j] != format_value(inputs[j])) {
+                bail!(
+                    "results {name}, line {line}: the inputs of sample {sample} differ from this campaign's design (another seed or settings?)"
+                );
+            }
+            if rows.insert(sample, fields).is_some() {
+                bail!("results {name}, line {line}: sample {sample} appears twice");
+            }
+        }
+    }
+    Ok((rows, complete))
+}
+
 /// A results file open for appending, with the rows already in it.
 pub struct ResultsFile {
     path: PathBuf,
@@ -93,60 +160,8 @@ impl ResultsFile {
     /// belong to the design (same sample index and the same input values as text), else the
     /// campaign refuses to resume.
     pub fn open(path: &Path, header: &[String], design: &[Vec<f64>]) -> Result<ResultsFile> {
-        let n_inputs = design.first().map(Vec::len).unwrap_or(0);
         let name = path.display();
-        let mut rows = BTreeMap::new();
-        let existing = match std::fs::read(path) {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-            Err(e) => return Err(e).with_context(|| format!("cannot read results {name}")),
-        };
-        let complete = match existing.iter().rposition(|&b| b == b'\n') {
-            Some(i) => i + 1,
-            None => 0,
-        };
-        if complete > 0 {
-            let mut reader = csv::ReaderBuilder::new()
-                .has_headers(true)
-                .from_reader(&existing[..complete]);
-            let found = reader
-                .headers()
-                .with_context(|| format!("results {name}: unreadable header"))?;
-            if found.iter().ne(header.iter().map(String::as_str)) {
-                bail!(
-                    "results {name}: header {:?} is not the campaign header {header:?}",
-                    found.iter().collect::<Vec<_>>()
-                );
-            }
-            for (i, record) in reader.records().enumerate() {
-                let line = i + 2;
-                let record = record.with_context(|| format!("results {name}, line {line}"))?;
-                let fields: Vec<String> = record.iter().map(String::from).collect();
-                if fields.len() != header.len() {
-                    bail!("results {name}, line {line}: {} fields", fields.len());
-                }
-                let sample: usize = fields[0].parse().with_context(|| {
-                    format!(
-                        "results {name}, line {line}: bad sample index {:?}",
-                        fields[0]
-                    )
-                })?;
-                let Some(inputs) = design.get(sample) else {
-                    bail!(
-                        "results {name}, line {line}: sample {sample} is outside this campaign's {} samples",
-                        design.len()
-                    );
-                };
-                if (0..n_inputs).any(|j| fields[1 + j] != format_value(inputs[j])) {
-                    bail!(
-                        "results {name}, line {line}: the inputs of sample {sample} differ from this campaign's design (another seed or settings?)"
-                    );
-                }
-                if rows.insert(sample, fields).is_some() {
-                    bail!("results {name}, line {line}: sample {sample} appears twice");
-                }
-            }
-        }
+        let (rows, complete) = read_rows(path, header, design)?;
         let mut file = OpenOptions::new()
             .create(true)
             .read(true)
@@ -202,25 +217,34 @@ impl ResultsFile {
         Ok(())
     }
 
-    /// Rewrites the file sorted by sample index: written to a temporary file in the same
-    /// directory, synced, then renamed over the original.
+    /// Rewrites the file sorted by sample index (see [`write_sorted`]).
     pub fn finalize(self) -> Result<()> {
-        let dir = self
-            .path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let mut tmp = tempfile::NamedTempFile::new_in(dir)
-            .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-        tmp.write_all(&encode_line(&self.header)?)?;
-        for fields in self.rows.values() {
-            tmp.write_all(&encode_line(fields)?)?;
-        }
-        tmp.as_file().sync_all()?;
-        tmp.persist(&self.path)
-            .with_context(|| format!("cannot replace {}", self.path.display()))?;
-        Ok(())
+        write_sorted(&self.path, &self.header, &self.rows)
     }
+}
+
+/// Writes a results file: the header, then the rows sorted by sample index; written to a
+/// temporary file in the same directory, synced, then renamed over `path`. An interrupted or
+/// sharded campaign written this way is byte for byte the file of an uninterrupted one.
+pub fn write_sorted(
+    path: &Path,
+    header: &[String],
+    rows: &BTreeMap<usize, Vec<String>>,
+) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    tmp.write_all(&encode_line(header)?)?;
+    for fields in rows.values() {
+        tmp.write_all(&encode_line(fields)?)?;
+    }
+    tmp.as_file().sync_all()?;
+    tmp.persist(path)
+        .with_context(|| format!("cannot replace {}", path.display()))?;
+    Ok(())
 }
 
 #[cfg(test)]
