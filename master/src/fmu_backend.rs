@@ -124,7 +124,6 @@ impl Grouped {
 /// the importer recommends for parallel workers); every run instantiates them afresh.
 pub struct FmuFactory {
     fmus: Vec<(String, Arc<Fmu>)>,
-    runs: u64,
 }
 
 impl FmuFactory {
@@ -142,17 +141,18 @@ impl FmuFactory {
             let fmu = Fmu::open(&u.fmu).with_context(|| format!("{}: unit {}", u.at, u.name))?;
             fmus.push((u.name.clone(), Arc::new(fmu)));
         }
-        Ok(FmuFactory { fmus, runs: 0 })
+        Ok(FmuFactory { fmus })
     }
 }
 
 impl UnitFactory for FmuFactory {
     fn build(&mut self, params: &[Assignment]) -> Result<Vec<Box<dyn Substructure>>> {
-        self.runs += 1;
         let mut units: Vec<Box<dyn Substructure>> = Vec::with_capacity(self.fmus.len());
         for (i, (unit, fmu)) in self.fmus.iter().enumerate() {
             let fmu = Arc::clone(fmu);
-            let mut instance = fmu.instantiate(&format!("{unit}-{}", self.runs), false)?;
+            // Instances are named after their unit only: a failure's message must not depend on
+            // which worker ran the sample, or on how many runs it had made before.
+            let mut instance = fmu.instantiate(unit, false)?;
             instance.setup_experiment(0.0, None)?;
             let g = Grouped::of(i, params);
             let ctx = || format!("setting the parameters of {unit}");

@@ -15,8 +15,8 @@ use anyhow::{Result, anyhow, bail};
 use srths_fmi::{FmiError, Instance, Model};
 use std::sync::Arc;
 
-/// Builds an initialised unit: (unit name, instance name, its description, its parameters).
-type MakeUnit = fn(&str, &str, Arc<ModelDescription>, &Grouped) -> Result<Box<dyn Substructure>>;
+/// Builds an initialised unit: (unit name, its description, its parameters).
+type MakeUnit = fn(&str, Arc<ModelDescription>, &Grouped) -> Result<Box<dyn Substructure>>;
 
 /// A model that can run in-process: its identifier, description and constructor.
 #[derive(Clone, Copy)]
@@ -68,11 +68,10 @@ impl<M: Model> InProcessUnit<M> {
 
     fn boxed(
         name: &str,
-        instance_name: &str,
         md: Arc<ModelDescription>,
         g: &Grouped,
     ) -> Result<Box<dyn Substructure>> {
-        let instance = Instance::<M>::new(instance_name, &md.guid, true, false)
+        let instance = Instance::<M>::new(name, &md.guid, true, false)
             .map_err(|e| anyhow!("unit {name}: {e}"))?;
         let mut u = InProcessUnit {
             name: name.to_string(),
@@ -161,20 +160,16 @@ struct Resolved {
 /// Builds the units in-process.
 struct InProcessFactory {
     units: Vec<Resolved>,
-    runs: u64,
 }
 
 impl UnitFactory for InProcessFactory {
     fn build(&mut self, params: &[Assignment]) -> Result<Vec<Box<dyn Substructure>>> {
-        self.runs += 1;
         self.units
             .iter()
             .enumerate()
             .map(|(i, u)| {
-                // Instances are named `<unit>-<run>`, as the FMU back end names them.
                 (u.entry.make)(
                     &u.name,
-                    &format!("{}-{}", u.name, self.runs),
                     Arc::clone(&u.md),
                     &Grouped::of(i, params),
                 )
@@ -244,7 +239,6 @@ impl Backend for RustBackend {
     fn factory(&self) -> Result<Box<dyn UnitFactory>> {
         Ok(Box::new(InProcessFactory {
             units: self.units.clone(),
-            runs: 0,
         }))
     }
 }

@@ -102,6 +102,14 @@ fn read_sharded(dir: &Path) -> Result<Sharded> {
         let shard = Shard { index, count };
         let json = folder.join(shard.json_name());
         let shard_record = read_json(&json)?;
+        let csv = folder.join(shard.csv_name());
+        if shard_record.is_none() && csv.exists() {
+            bail!(
+                "shard {shard}: {} exists without {}: its settings are unknown, so it cannot be merged (rerun the shard into a fresh folder)",
+                csv.display(),
+                json.display()
+            );
+        }
         if let Some(r) = &shard_record {
             let mut diff = Vec::new();
             json_differences("", &record["settings"], &r["settings"], &mut diff);
@@ -120,7 +128,7 @@ fn read_sharded(dir: &Path) -> Result<Sharded> {
         }
         shards.push(ShardFiles {
             shard,
-            csv: folder.join(shard.csv_name()),
+            csv,
             record: shard_record,
         });
     }

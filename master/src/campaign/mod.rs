@@ -391,6 +391,19 @@ pub fn run_campaign(
             // records them in campaign.json, every other one (and every resume) compares.
             let campaign = dir.join(CAMPAIGN_JSON);
             check_settings(&campaign, &settings)?;
+            if let Some(old) = read_json(&campaign)? {
+                match old["status"]["shards"].as_u64() {
+                    Some(n) if n as usize != s.count => bail!(
+                        "{} is a campaign in {n} shards: run its shards as K/{n}, not {s}",
+                        campaign.display()
+                    ),
+                    None if dir.join(RESULTS_CSV).exists() => bail!(
+                        "{} holds an unsharded campaign: run it without --shard, or shard into another folder",
+                        dir.display()
+                    ),
+                    _ => {}
+                }
+            }
             if !campaign.exists() {
                 write_json_atomically(
                     &campaign,
