@@ -225,8 +225,10 @@ pub fn write_job(j: &SlurmJob) -> Result<Scripts> {
     let merge = format!(
         "#!/bin/bash\n\
          # Merges the {n} shards of the srths campaign in {out} into results.csv once every\n\
-         # array task has succeeded (submitted with --dependency=afterok:<array job id>).\n\
+         # array task has succeeded (submitted with --dependency=afterok:<array job id>; if a task\n\
+         # fails or is cancelled, Slurm cancels this job: resubmit with `srths campaign slurm`).\n\
          #SBATCH --job-name=srths-merge\n\
+         #SBATCH --kill-on-invalid-dep=yes\n\
          #SBATCH --ntasks=1\n\
          #SBATCH --cpus-per-task=1\n\
          #SBATCH --output={logs}/merge_%j.out\n{partition}\
