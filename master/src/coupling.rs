@@ -117,10 +117,11 @@ impl Coupling {
         })
     }
 
-    fn read_all(&mut self, t: f64) -> Result<()> {
-        for (unit, plan) in self.units.iter_mut().zip(&mut self.plans) {
+    fn read_all<T: StepTimer>(&mut self, t: f64, timer: &mut T) -> Result<()> {
+        for (u, (unit, plan)) in self.units.iter_mut().zip(&mut self.plans).enumerate() {
             unit.get_outputs(&plan.out_handles, &mut plan.out_values)
                 .with_context(|| format!("reading the outputs of {} at t = {t} s", unit.name()))?;
+            timer.unit(u);
             if let Some(i) = plan.out_values.iter().position(|v| !v.is_finite()) {
                 bail!(
                     "output {}.{} is not finite ({}) at t = {t} s",
@@ -140,39 +141,97 @@ impl Coupling {
         }
     }
 
+    /// The unit names, in the order a [`StepTimer`] numbers them.
+    pub fn unit_names(&self) -> Vec<String> {
+        self.units.iter().map(|u| u.name().to_string()).collect()
+    }
+
     /// Runs `n_steps` Jacobi steps of `h` seconds from t = 0 and returns the probes sampled at
     /// t_k = k h, k = 0..=n_steps. Any unit error or non-finite output stops the run with a
     /// message naming the unit, the variable and the time.
     pub fn run(&mut self, n_steps: usize, h: f64) -> Result<Series> {
+        self.run_timed(n_steps, h, &mut Untimed)
+    }
+
+    /// [`Coupling::run`] with `timer` told when each step begins and ends and when each unit's
+    /// call returns (the real-time mode paces and measures the loop this way). The loop
+    /// allocates nothing: the series' columns are allocated before it.
+    pub fn run_timed<T: StepTimer>(
+        &mut self,
+        n_steps: usize,
+        h: f64,
+        timer: &mut T,
+    ) -> Result<Series> {
         let mut series = Series {
             names: self.probes.iter().map(|(_, c)| c.clone()).collect(),
             time: Vec::with_capacity(n_steps + 1),
-            columns: vec![Vec::with_capacity(n_steps + 1); self.probes.len()],
+            // One allocation per column, each of its final length (cloning a Vec does not keep
+            // its capacity, so `vec![Vec::with_capacity(..); k]` would not do).
+            columns: (0..self.probes.len())
+                .map(|_| Vec::with_capacity(n_steps + 1))
+                .collect(),
         };
         for k in 0..n_steps {
             let t = k as f64 * h;
-            self.read_all(t)?;
+            timer.begin(k)?;
+            self.read_all(t, timer)?;
             self.record(&mut series, t);
             for &(src, dst, i) in &self.routes {
                 self.plans[dst].in_values[i] = self.plans[src.unit].out_values[src.index];
             }
-            for (unit, plan) in self.units.iter_mut().zip(&self.plans) {
+            timer.master();
+            for (u, (unit, plan)) in self.units.iter_mut().zip(&self.plans).enumerate() {
                 if !plan.in_handles.is_empty() {
                     unit.set_inputs(&plan.in_handles, &plan.in_values)
                         .with_context(|| {
                             format!("setting the inputs of {} at t = {t} s", unit.name())
                         })?;
+                    timer.unit(u);
                 }
             }
-            for unit in &mut self.units {
+            for (u, unit) in self.units.iter_mut().enumerate() {
                 unit.step(t, h)
                     .with_context(|| format!("stepping {} from t = {t} s", unit.name()))?;
+                timer.unit(u);
             }
+            timer.end(k)?;
         }
         let t_end = n_steps as f64 * h;
-        self.read_all(t_end)?;
+        self.read_all(t_end, &mut Untimed)?;
         self.record(&mut series, t_end);
         Ok(series)
+    }
+}
+
+/// What a coupled loop tells about its timing (see [`Coupling::run_timed`]). Units are
+/// numbered in the coupling's order ([`Coupling::unit_names`]).
+pub trait StepTimer {
+    /// Step `k` is about to start (a paced loop waits here for its release); an error stops
+    /// the run.
+    fn begin(&mut self, k: usize) -> Result<()>;
+    /// Unit `u`'s call just returned: the time since the last mark was that unit's.
+    fn unit(&mut self, u: usize);
+    /// The master's own work (routing the values) just ended.
+    fn master(&mut self);
+    /// Step `k` is done; an error stops the run.
+    fn end(&mut self, k: usize) -> Result<()>;
+}
+
+/// No timing: the plain loop.
+pub struct Untimed;
+
+impl StepTimer for Untimed {
+    #[inline(always)]
+    fn begin(&mut self, _: usize) -> Result<()> {
+        Ok(())
+    }
+    #[inline(always)]
+    fn unit(&mut self, _: usize) {}
+    #[inline(always)]
+    fn master(&mut self) {}
+    #[inline(always)]
+    fn end(&mut self, _: usize) -> Result<()> {
+        Ok(())
     }
 }
 

@@ -2,7 +2,7 @@
 //! connections, stepped by the Jacobi scheme.
 
 use crate::backend::UnitFactory;
-use crate::coupling::{Coupling, Series};
+use crate::coupling::{Coupling, Series, StepTimer, Untimed};
 use crate::study::{Connection, Signal};
 use crate::substructure::{GroundMotionUnit, Substructure};
 use crate::system::Assignment;
@@ -20,11 +20,33 @@ pub fn run_hybrid(
     connections: &[Connection],
     probes: &[Signal],
 ) -> Result<Series> {
+    run_hybrid_timed(
+        factory,
+        params,
+        accel,
+        step,
+        connections,
+        probes,
+        &mut Untimed,
+    )
+}
+
+/// [`run_hybrid`] with the loop paced or measured by `timer` (the units are the factory's, in
+/// its order, then the excitation).
+pub fn run_hybrid_timed<T: StepTimer>(
+    factory: &mut dyn UnitFactory,
+    params: &[Assignment],
+    accel: &Arc<Vec<f64>>,
+    step: f64,
+    connections: &[Connection],
+    probes: &[Signal],
+    timer: &mut T,
+) -> Result<Series> {
     let run = std::panic::AssertUnwindSafe(|| -> Result<Series> {
         let mut units = factory.build(params)?;
         units.push(Box::new(GroundMotionUnit::new(accel.clone())) as Box<dyn Substructure>);
         let mut coupling = Coupling::new(units, connections, probes)?;
-        coupling.run(accel.len() - 1, step)
+        coupling.run_timed(accel.len() - 1, step, timer)
     });
     match std::panic::catch_unwind(run) {
         Ok(r) => r,

@@ -12,6 +12,7 @@ pub mod hybrid;
 pub mod importer;
 pub mod plots;
 pub mod qoi;
+pub mod realtime;
 pub mod record;
 pub mod run;
 pub mod rust_backend;

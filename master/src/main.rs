@@ -128,6 +128,29 @@ struct RunArgs {
     /// Also draw the paper's Figures 4, 5 and 7 as PNG and SVG.
     #[arg(long)]
     plots: bool,
+    /// Pace the loop to the wall clock (one step every 1/4096 s, as with hardware in the loop)
+    /// and report deadline misses, release lateness and compute times (also `[realtime]
+    /// enabled = true` in the study).
+    #[arg(long)]
+    realtime: bool,
+    /// Real time: pin the loop to this CPU.
+    #[arg(long, value_name = "N")]
+    cpu: Option<usize>,
+    /// Real time: SCHED_FIFO priority, 1 to 99 (default 80; refused without the privilege, with
+    /// a warning).
+    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+    priority: Option<i32>,
+    /// Real time: on a deadline miss, count it and go on, or stop naming the step.
+    #[arg(long, value_enum)]
+    on_miss: Option<OnMissArg>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum OnMissArg {
+    /// Count the miss and go on.
+    Count,
+    /// Stop at the first miss.
+    Stop,
 }
 
 #[derive(Args)]
@@ -334,9 +357,37 @@ fn run(a: &RunArgs) -> Result<()> {
     let s = session(&a.common)?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let out = s.nominal_run()?;
+    let study = &s.system.study;
+    let (out, realtime) = if a.realtime || study.realtime {
+        let mut o = study.realtime_options.clone();
+        if a.cpu.is_some() {
+            o.cpu = a.cpu;
+        }
+        if a.priority.is_some() {
+            o.priority = a.priority;
+        }
+        match a.on_miss {
+            Some(OnMissArg::Count) => o.on_miss = srths::realtime::OnMiss::Count,
+            Some(OnMissArg::Stop) => o.on_miss = srths::realtime::OnMiss::Stop,
+            None => {}
+        }
+        let (out, report, pacer) =
+            srths::run::realtime_run(&s.system, s.backend.as_ref(), &s.record, &study.signals, &o)?;
+        srths::realtime::histogram(
+            &pacer,
+            report.budget_us,
+            &a.out.join("realtime_step_compute"),
+        )?;
+        (out, Some(report))
+    } else {
+        (s.nominal_run()?, None)
+    };
     srths::run::write_series_csv(&a.out.join("series.csv"), &out.series)?;
-    let summary = srths::run::summary_json(&out, &s.system, &s.record, s.backend.as_ref());
+    let mut summary = srths::run::summary_json(&out, &s.system, &s.record, s.backend.as_ref());
+    if let Some(r) = &realtime {
+        summary["realtime"] = serde_json::to_value(r)?;
+        print!("{}", r.summary());
+    }
     std::fs::write(
         a.out.join("summary.json"),
         serde_json::to_string_pretty(&summary)? + "\n",

@@ -77,6 +77,62 @@ pub fn nominal_run(
     })
 }
 
+/// A paced run (`srths run --realtime`): the nominal run released step by step on the wall
+/// clock, with its deadline statistics and the pacer's per-step records (for the figure).
+pub fn realtime_run(
+    system: &System,
+    backend: &dyn Backend,
+    record: &Record,
+    signals: &[Signal],
+    options: &crate::realtime::RealtimeOptions,
+) -> Result<(
+    RunOutput,
+    crate::realtime::RealtimeReport,
+    crate::realtime::Pacer,
+)> {
+    use crate::realtime::{Pacer, RealtimeReport, setup};
+    let excitation = Excitation::new(record, &system.excitation_for(None))?;
+    let accel = Arc::new(excitation.accel.clone());
+    let mut names = system.units.clone();
+    names.push(crate::study::EXCITATION.to_string());
+    let mut factory = backend.factory()?;
+    let done = setup(options);
+    let mut pacer = Pacer::new(
+        excitation.n_steps(),
+        excitation.step,
+        names.len(),
+        options.on_miss,
+    );
+    let start = Instant::now();
+    let series = crate::hybrid::run_hybrid_timed(
+        factory.as_mut(),
+        &system.parameters,
+        &accel,
+        excitation.step,
+        &system.study.connections,
+        signals,
+        &mut pacer,
+    )?;
+    let wall_time_s = start.elapsed().as_secs_f64();
+    let report = RealtimeReport::new(&pacer, &names, excitation.step, options, done, wall_time_s)?;
+    let qois = crate::qoi::evaluate(
+        &system.study.qois,
+        &series,
+        excitation.step,
+        excitation.record_samples(),
+    )?;
+    Ok((
+        RunOutput {
+            series,
+            qois,
+            wall_time_s,
+            simulated_s: excitation.duration(),
+        },
+        report,
+        pacer,
+    ))
+}
+
 /// Writes the series as CSV: `t_s` then one column per signal, values in shortest round-trip
 /// form.
 pub fn write_series_csv(path: &Path, series: &Series) -> Result<()> {

@@ -66,11 +66,7 @@ impl<M: Model> InProcessUnit<M> {
         }
     }
 
-    fn boxed(
-        name: &str,
-        md: Arc<ModelDescription>,
-        g: &Grouped,
-    ) -> Result<Box<dyn Substructure>> {
+    fn boxed(name: &str, md: Arc<ModelDescription>, g: &Grouped) -> Result<Box<dyn Substructure>> {
         let instance = Instance::<M>::new(name, &md.guid, true, false)
             .map_err(|e| anyhow!("unit {name}: {e}"))?;
         let mut u = InProcessUnit {
@@ -167,13 +163,7 @@ impl UnitFactory for InProcessFactory {
         self.units
             .iter()
             .enumerate()
-            .map(|(i, u)| {
-                (u.entry.make)(
-                    &u.name,
-                    Arc::clone(&u.md),
-                    &Grouped::of(i, params),
-                )
-            })
+            .map(|(i, u)| (u.entry.make)(&u.name, Arc::clone(&u.md), &Grouped::of(i, params)))
             .collect()
     }
 }

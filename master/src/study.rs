@@ -51,6 +51,19 @@ struct RawStudy {
     campaign: Option<RawCampaign>,
     #[serde(default)]
     surrogate: Option<RawSurrogate>,
+    #[serde(default)]
+    realtime: Option<RawRealtime>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRealtime {
+    enabled: Option<bool>,
+    cpu: Option<usize>,
+    priority: Option<Spanned<i32>>,
+    on_miss: Option<crate::realtime::OnMiss>,
+    #[serde(default)]
+    intervals: BTreeMap<Spanned<String>, Spanned<usize>>,
 }
 
 #[derive(Deserialize)]
@@ -509,6 +522,10 @@ pub struct Study {
     pub campaign: Option<CampaignStudy>,
     /// The surrogate settings.
     pub surrogate: SurrogateStudy,
+    /// `srths run` paced to the wall clock (`[realtime] enabled`, or `--realtime`).
+    pub realtime: bool,
+    /// The real-time options.
+    pub realtime_options: crate::realtime::RealtimeOptions,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1179,7 +1196,42 @@ impl Study {
             }
         };
 
+        // Real time.
+        let rt = raw.realtime.as_ref();
+        let mut realtime_options = crate::realtime::RealtimeOptions {
+            cpu: rt.and_then(|r| r.cpu),
+            priority: Some(crate::realtime::DEFAULT_PRIORITY),
+            on_miss: rt.and_then(|r| r.on_miss).unwrap_or_default(),
+            intervals: Vec::new(),
+        };
+        if let Some(p) = rt.and_then(|r| r.priority.as_ref()) {
+            if !(1..=99).contains(p.get_ref()) {
+                return Err(loc.at(p, "realtime.priority").error(format!(
+                    "a SCHED_FIFO priority is 1 to 99, got {}",
+                    p.get_ref()
+                )));
+            }
+            realtime_options.priority = Some(*p.get_ref());
+        }
+        for (k, v) in rt.map(|r| &r.intervals).into_iter().flatten() {
+            let at = loc.at(k, &format!("realtime.intervals.{}", k.get_ref()));
+            if !units.iter().any(|u| &u.name == k.get_ref()) {
+                return Err(at.error(format!(
+                    "unknown unit {:?} (the units are {unit_names:?})",
+                    k.get_ref()
+                )));
+            }
+            if *v.get_ref() == 0 {
+                return Err(at.error("an interval is at least 1 step"));
+            }
+            realtime_options
+                .intervals
+                .push((k.get_ref().clone(), *v.get_ref()));
+        }
+
         Ok(Study {
+            realtime: rt.and_then(|r| r.enabled).unwrap_or(false),
+            realtime_options,
             source: name.to_string(),
             title: raw.title.clone().unwrap_or_else(|| name.to_string()),
             step,

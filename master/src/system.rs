@@ -546,7 +546,12 @@ impl System {
             }
             let (lo, hi) = declared_range(v);
             r.support(at, port, d, lo, hi, &mut warnings);
-            if let Some(p) = study.units[u].parameters.iter().rev().find(|p| p.var == port.var) {
+            if let Some(p) = study.units[u]
+                .parameters
+                .iter()
+                .rev()
+                .find(|p| p.var == port.var)
+            {
                 warnings.push(format!(
                     "{}: {port} = {} holds in `srths run` only: in the campaign its input {:?} sets it per sample",
                     p.at, p.value, spec.column

@@ -305,7 +305,7 @@ fn an_unknown_top_level_key() {
         &edited("title = ", "titel = "),
         &[],
         "study.toml:9:1: titel: unknown key `titel`, expected one of `title`, `system`, \
-         `excitation`, `output`, `campaign`, `surrogate`",
+         `excitation`, `output`, `campaign`, `surrogate`, `realtime`",
     );
 }
 
