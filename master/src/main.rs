@@ -181,8 +181,9 @@ enum CampaignCommand {
     Slurm(Box<SlurmArgs>),
 }
 
+/// The study of a campaign and its design's size and seed.
 #[derive(Args)]
-struct SlurmArgs {
+struct DesignArgs {
     #[command(flatten)]
     common: Common,
     /// Number of samples (default: the study's).
@@ -191,6 +192,12 @@ struct SlurmArgs {
     /// Seed of the design (default: the study's).
     #[arg(long)]
     seed: Option<u64>,
+}
+
+#[derive(Args)]
+struct SlurmArgs {
+    #[command(flatten)]
+    design: DesignArgs,
     /// The campaign folder, on a file system every node sees (scripts in OUT/slurm/).
     #[arg(long, default_value = "srths-campaign")]
     out: PathBuf,
@@ -215,13 +222,7 @@ struct SlurmArgs {
 #[derive(Args)]
 struct CampaignArgs {
     #[command(flatten)]
-    common: Common,
-    /// Number of samples (default: the study's).
-    #[arg(long)]
-    samples: Option<usize>,
-    /// Seed of the design (default: the study's).
-    #[arg(long)]
-    seed: Option<u64>,
+    design: DesignArgs,
     /// Worker threads (default: all cores).
     #[arg(long)]
     workers: Option<usize>,
@@ -415,7 +416,8 @@ fn run(a: &RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
+/// The campaign's session (its study with `--samples` and `--seed` applied) and its design.
+fn campaign_session(a: &DesignArgs) -> Result<(Session, Vec<Vec<f64>>)> {
     let mut s = session(&a.common)?;
     let c =
         s.system.study.campaign.as_mut().with_context(|| {
@@ -431,6 +433,11 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
         c.seed = seed;
     }
     let design = campaign::design::design(c);
+    Ok((s, design))
+}
+
+fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
+    let (s, design) = campaign_session(&a.design)?;
     let workers = a.workers.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
@@ -469,22 +476,11 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
 }
 
 fn slurm(a: &SlurmArgs) -> Result<()> {
-    let mut s = session(&a.common)?;
-    let c =
-        s.system.study.campaign.as_mut().with_context(|| {
-            format!("study {} has no [campaign] section", s.system.study.source)
-        })?;
-    if let Some(n) = a.samples {
-        c.samples = n;
-    }
-    if let Some(seed) = a.seed {
-        c.seed = seed;
-    }
-    let design = campaign::design::design(c);
+    let (s, design) = campaign_session(&a.design)?;
     let settings = CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design)?;
     // The options every array task repeats (the study and the FMUs are the job's copies).
     let mut forward: Vec<String> = Vec::new();
-    let c = &a.common;
+    let c = &a.design.common;
     for set in &c.study.units.sets {
         forward.extend(["--set".into(), set.clone()]);
     }
@@ -492,8 +488,8 @@ fn slurm(a: &SlurmArgs) -> Result<()> {
         ("--intensity", c.intensity.map(|x| x.to_string())),
         ("--tail", c.tail.map(|x| x.to_string())),
         ("--duration", c.duration.map(|x| x.to_string())),
-        ("--samples", a.samples.map(|x| x.to_string())),
-        ("--seed", a.seed.map(|x| x.to_string())),
+        ("--samples", a.design.samples.map(|x| x.to_string())),
+        ("--seed", a.design.seed.map(|x| x.to_string())),
     ];
     for (flag, v) in pairs {
         if let Some(v) = v {
