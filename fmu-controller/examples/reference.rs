@@ -38,7 +38,7 @@ impl Subject<2, 6> for Controller {
             Value::Real(self.estimated_displacement()),
             Value::Integer(self.solver_failures()),
             Value::Boolean(self.constraint_active()),
-            Value::Integer(self.clarabel_solves()),
+            Value::Integer(self.constrained_solves()),
         ]
     }
 }

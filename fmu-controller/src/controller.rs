@@ -20,20 +20,27 @@
 //! 1. the reference sample enters the history, r_hat = Eq. 10 (one Td ahead);
 //! 2. Kalman measurement update with x_meas(t_k): estimate [x_m, x_m', d];
 //! 3. the QP in the P future commands: fast path (unconstrained optimum, used when it satisfies all
-//!    constraints), else clarabel; `Solved` and `AlmostSolved` are accepted (the latter counted and
-//!    reported);
-//! 4. when clarabel fails (any other status, or a setup error), the safe command is the previous
-//!    plan shifted by one interval (its second element; the last element is repeated), which the
-//!    previous solve found feasible for the prediction it made; the failure is counted
-//!    ([`Controller::solver_failures`]) and a message queued ([`Controller::take_warnings`]);
+//!    constraints), else the constrained QP ([`Controller::constrained_solves`]), solved by the
+//!    [`ConstrainedSolver`]: by default the Goldfarb-Idnani active-set method ([`crate::qp`]; a few
+//!    microseconds, no allocation), with clarabel as the fallback when it reports infeasibility or
+//!    fails its checks (counted in [`Controller::active_set_failures`], a message queued); of
+//!    clarabel, `Solved` and `AlmostSolved` are accepted (the latter counted and reported);
+//! 4. when no solver gives a usable solution (clarabel with any other status, or a setup error),
+//!    the safe command is the previous plan shifted by one interval (its second element; the last
+//!    element is repeated), which the previous solve found feasible for the prediction it made;
+//!    the failure is counted ([`Controller::solver_failures`]) and a message queued
+//!    ([`Controller::take_warnings`]);
 //! 5. the command is the plan's first element; Kalman time update.
 //!
 //! # State save and restore
 //!
 //! `Controller` serialises as its parameters plus its dynamic state (`ControllerState`); the design
 //! (discretised model, Kalman gain, QP matrices) is rebuilt from the parameters on deserialisation
-//! with the same code, so it is bit-identical; no clarabel object is kept between control updates
-//! (one is set up per constrained solve, see [`crate::qp`]). A restored controller gives
+//! with the same code, so it is bit-identical; the [`ConstrainedSolver`] choice is saved with it.
+//! No solver object or warm-start data is kept between control updates: the active-set method
+//! starts cold every time and its workspace is scratch, and clarabel is set up per solve (see
+//! [`crate::qp`]), so every QP solution is a function of that update's q and b. A restored
+//! controller gives
 //! bit-identical commands with a binary format such as postcard (formats that print floats must
 //! round-trip them exactly, e.g. serde_json with its `float_roundtrip` feature).
 
@@ -42,7 +49,7 @@ use crate::extrapolation::ReferenceHistory;
 use crate::kalman::KalmanDesign;
 use crate::mpc::MpcDesign;
 use crate::params::ControllerParams;
-use crate::qp::ClarabelSolution;
+use crate::qp::{ClarabelSolution, QpMethod, QpWorkspace};
 use clarabel::solver::SolverStatus;
 use nalgebra::{DVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
@@ -89,6 +96,38 @@ impl Design {
     }
 }
 
+/// How the controller solves a control update's QP when the unconstrained optimum violates a limit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ConstrainedSolver {
+    /// The Goldfarb-Idnani active-set method, clarabel as its fallback (the default).
+    #[default]
+    ActiveSet,
+    /// Clarabel for every constrained update: the controller as it was before the active-set
+    /// method, bit for bit, kept as the reference of comparisons and benchmarks.
+    ClarabelOnly,
+}
+
+/// Preallocated buffers of the constrained update (never serialised; contents do not carry over
+/// between updates).
+#[derive(Clone, Debug)]
+struct Scratch {
+    /// The QP's linear term q (length P).
+    q: Vec<f64>,
+    /// The QP's bounds b (length 4P; mm and mm/s).
+    b: Vec<f64>,
+    workspace: QpWorkspace,
+}
+
+impl Scratch {
+    fn new(mpc: &MpcDesign) -> Self {
+        Scratch {
+            q: vec![0.0; mpc.qp().variables()],
+            b: vec![0.0; mpc.qp().constraint_count()],
+            workspace: mpc.qp().workspace(),
+        }
+    }
+}
+
 /// The dynamic state of the controller (what a saved FMU state holds), in mm internally.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerState {
@@ -112,10 +151,26 @@ pub struct ControllerState {
     predicted_velocity: Vec<f64>,
     /// The last extrapolated reference (mm).
     r_hat: f64,
-    /// Whether the last control update needed clarabel.
+    /// The estimate zeta = [x_m, x_m', d, u_prev] the last control update planned from (mm, mm/s,
+    /// mm, mm).
+    estimate: Vector4<f64>,
+    /// Whether the last control update needed the constrained QP.
     constraint_active: bool,
+    /// The method that solved the last control update's QP (`None`: no usable solution).
+    last_method: Option<QpMethod>,
     fast_path_solves: u64,
-    clarabel_solves: u64,
+    /// Control updates that needed the constrained QP (any outcome).
+    constrained_solves: u64,
+    /// Constrained updates solved by the active-set method.
+    active_set_solves: u64,
+    /// Constrained updates where clarabel ran (fallback, or every one with `ClarabelOnly`).
+    clarabel_runs: u64,
+    /// Constrained updates where the active-set method gave no verified solution.
+    active_set_failures: u64,
+    /// Active-set iterations (additions plus drops) over all constrained updates, and the most
+    /// in one update.
+    active_set_iterations: u64,
+    max_active_set_iterations: u64,
     almost_solved: u64,
     solver_failures: u64,
     warnings: Vec<String>,
@@ -135,9 +190,16 @@ impl ControllerState {
             predicted_displacement: vec![0.0; horizon],
             predicted_velocity: vec![0.0; horizon],
             r_hat: 0.0,
+            estimate: Vector4::zeros(),
             constraint_active: false,
+            last_method: None,
             fast_path_solves: 0,
-            clarabel_solves: 0,
+            constrained_solves: 0,
+            active_set_solves: 0,
+            clarabel_runs: 0,
+            active_set_failures: 0,
+            active_set_iterations: 0,
+            max_active_set_iterations: 0,
             almost_solved: 0,
             solver_failures: 0,
             warnings: Vec::new(),
@@ -160,6 +222,7 @@ impl ControllerState {
             .iter()
             .chain(self.prior.iter())
             .chain(self.posterior.iter())
+            .chain(self.estimate.iter())
             .chain(self.plan.iter())
             .all(|v| v.is_finite());
         if !finite || self.time < 0.0 {
@@ -174,20 +237,24 @@ impl ControllerState {
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: ControllerParams,
+    solver: ConstrainedSolver,
     design: Design,
     state: ControllerState,
+    scratch: Scratch,
 }
 
-/// The serialised form: parameters and dynamic state.
+/// The serialised form: parameters, solver choice and dynamic state.
 #[derive(Serialize)]
 struct SnapshotRef<'a> {
     params: &'a ControllerParams,
+    solver: ConstrainedSolver,
     state: &'a ControllerState,
 }
 
 #[derive(Deserialize)]
 struct Snapshot {
     params: ControllerParams,
+    solver: ConstrainedSolver,
     state: ControllerState,
 }
 
@@ -195,6 +262,7 @@ impl Serialize for Controller {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         SnapshotRef {
             params: &self.params,
+            solver: self.solver,
             state: &self.state,
         }
         .serialize(serializer)
@@ -204,7 +272,8 @@ impl Serialize for Controller {
 impl<'de> Deserialize<'de> for Controller {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let snapshot = Snapshot::deserialize(deserializer)?;
-        let mut controller = Controller::new(&snapshot.params).map_err(serde::de::Error::custom)?;
+        let mut controller = Controller::with_solver(&snapshot.params, snapshot.solver)
+            .map_err(serde::de::Error::custom)?;
         snapshot
             .state
             .check(controller.design.mpc.horizon(), controller.design.spacing)
@@ -215,15 +284,32 @@ impl<'de> Deserialize<'de> for Controller {
 }
 
 impl Controller {
-    /// A controller at rest (time 0, zero command, zero estimate) for validated parameters.
+    /// A controller at rest (time 0, zero command, zero estimate) for validated parameters, with
+    /// the default [`ConstrainedSolver::ActiveSet`].
     pub fn new(params: &ControllerParams) -> Result<Self, String> {
+        Self::with_solver(params, ConstrainedSolver::default())
+    }
+
+    /// A controller at rest that solves constrained updates with `solver`.
+    pub fn with_solver(
+        params: &ControllerParams,
+        solver: ConstrainedSolver,
+    ) -> Result<Self, String> {
         let design = Design::new(params)?;
         let state = ControllerState::initial(design.mpc.horizon(), design.spacing);
+        let scratch = Scratch::new(&design.mpc);
         Ok(Controller {
             params: *params,
+            solver,
             design,
             state,
+            scratch,
         })
+    }
+
+    /// How constrained updates are solved.
+    pub fn solver(&self) -> ConstrainedSolver {
+        self.solver
     }
 
     /// The parameters the controller was built with.
@@ -281,6 +367,7 @@ impl Controller {
         st.posterior = self.design.kalman.correct(&st.prior, y);
         let u_prev = st.command;
         let zeta = Vector4::new(st.posterior[0], st.posterior[1], st.posterior[2], u_prev);
+        st.estimate = zeta;
         let mpc = &self.design.mpc;
         let unconstrained = mpc.free_prediction(
             &zeta,
@@ -291,6 +378,7 @@ impl Controller {
         if unconstrained {
             st.fast_path_solves += 1;
             st.constraint_active = false;
+            st.last_method = Some(QpMethod::Unconstrained);
             mpc.free_plan(&zeta, st.r_hat, &mut st.plan);
         } else {
             self.constrained_update(&zeta);
@@ -303,20 +391,109 @@ impl Controller {
             .predict(&st.posterior, st.command, u_prev);
     }
 
-    /// The plan when the unconstrained minimiser violates a limit: clarabel's solution, or, if
-    /// clarabel fails, the previous plan shifted by one control interval. Writes the plan and its
-    /// predictions into the state.
+    /// The plan when the unconstrained minimiser violates a limit (module docs, steps 3 and 4).
+    /// Writes the plan and its predictions into the state.
     #[cold]
     fn constrained_update(&mut self, zeta: &Vector4<f64>) {
+        self.state.constrained_solves += 1;
+        self.state.constraint_active = true;
+        match self.solver {
+            ConstrainedSolver::ActiveSet => self.active_set_update(zeta),
+            ConstrainedSolver::ClarabelOnly => self.clarabel_update(zeta),
+        }
+    }
+
+    /// The active-set method, clarabel if it fails, the shifted plan if both fail. No allocation
+    /// unless clarabel runs or a warning is queued.
+    fn active_set_update(&mut self, zeta: &Vector4<f64>) {
+        let t = self.state.next_instant as f64 * self.params.control_interval;
+        let Controller {
+            design,
+            state: st,
+            scratch,
+            ..
+        } = self;
+        let mpc = &design.mpc;
+        mpc.qp_terms(zeta, st.r_hat, &mut scratch.q, &mut scratch.b);
+        let outcome = mpc
+            .qp()
+            .solve(&scratch.q, &scratch.b, &mut scratch.workspace);
+        if let Some(iterations) = outcome.active_set.iterations() {
+            st.active_set_iterations += iterations as u64;
+            st.max_active_set_iterations = st.max_active_set_iterations.max(iterations as u64);
+        }
+        st.last_method = outcome.method;
+        let mut warning = None;
+        match outcome.method {
+            Some(QpMethod::Unconstrained | QpMethod::ActiveSet) => st.active_set_solves += 1,
+            Some(QpMethod::Clarabel) => {
+                st.clarabel_runs += 1;
+                st.active_set_failures += 1;
+                let almost = outcome.clarabel == Some(Ok(SolverStatus::AlmostSolved));
+                if almost {
+                    st.almost_solved += 1;
+                }
+                warning = Some(format!(
+                    "t = {t:.6} s: the active-set QP solver gave no solution ({:?}); clarabel \
+                     solved the update{}",
+                    outcome.active_set,
+                    if almost {
+                        " at reduced accuracy only (AlmostSolved)"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            None => {
+                st.active_set_failures += 1;
+                st.solver_failures += 1;
+                let clarabel = match &outcome.clarabel {
+                    Some(Ok(status)) => {
+                        st.clarabel_runs += 1;
+                        format!("status {status:?}")
+                    }
+                    Some(Err(e)) => e.clone(),
+                    None => "not run".into(),
+                };
+                warning = Some(format!(
+                    "t = {t:.6} s: MPC solve failed (active set: {:?}; clarabel: {clarabel}); \
+                     applying the previous plan shifted by one control interval",
+                    outcome.active_set
+                ));
+            }
+        }
+        if outcome.method.is_some() {
+            st.plan.copy_from_slice(scratch.workspace.solution());
+        } else {
+            st.plan.rotate_left(1);
+            let p = st.plan.len();
+            if p > 1 {
+                st.plan[p - 1] = st.plan[p - 2];
+            }
+        }
+        mpc.predict_into(
+            zeta,
+            &st.plan,
+            &mut st.predicted_displacement,
+            &mut st.predicted_velocity,
+        );
+        if let Some(message) = warning {
+            self.warn(message);
+        }
+    }
+
+    /// Clarabel for the update ([`ConstrainedSolver::ClarabelOnly`]), the shifted plan if it fails:
+    /// the controller before the active-set method, unchanged.
+    fn clarabel_update(&mut self, zeta: &Vector4<f64>) {
         let mpc = &self.design.mpc;
         let r_hat = self.state.r_hat;
-        self.state.clarabel_solves += 1;
-        self.state.constraint_active = true;
+        self.state.clarabel_runs += 1;
         let t = self.state.next_instant as f64 * self.params.control_interval;
         let q = mpc.linear_term(zeta, r_hat);
         let b = mpc.bounds(zeta);
         let plan = match mpc.qp().solve_clarabel(&q, &b) {
             Ok(s) if s.is_usable() => {
+                self.state.last_method = Some(QpMethod::Clarabel);
                 if s.status == SolverStatus::AlmostSolved {
                     self.state.almost_solved += 1;
                     self.warn(format!(
@@ -330,6 +507,7 @@ impl Controller {
                     Ok(ClarabelSolution { status, .. }) => format!("status {status:?}"),
                     Err(e) => e,
                 };
+                self.state.last_method = None;
                 self.state.solver_failures += 1;
                 self.warn(format!(
                     "t = {t:.6} s: MPC solve failed ({reason}); applying the previous plan \
@@ -404,7 +582,8 @@ impl Controller {
             .collect()
     }
 
-    /// Control updates whose clarabel solve failed (a safe command was applied instead).
+    /// Control updates for which no solver gave a usable solution (a safe command was applied
+    /// instead).
     pub fn solver_failures(&self) -> u64 {
         self.state.solver_failures
     }
@@ -415,9 +594,28 @@ impl Controller {
     }
 
     /// True when the last control update had an active constraint (the unconstrained optimum
-    /// violated one, so clarabel ran).
+    /// violated one, so the constrained QP was solved).
     pub fn constraint_active(&self) -> bool {
         self.state.constraint_active
+    }
+
+    /// The QP of the last control update, for diagnostics and tests: its linear term q (length P)
+    /// and bounds b (length 4P: stroke rows in mm, velocity rows in mm/s), with the fixed H and A of
+    /// [`Controller::mpc`]`().qp()`. Exactly the q and b the active-set method was given when that
+    /// update was constrained.
+    pub fn last_qp(&self) -> (Vec<f64>, Vec<f64>) {
+        let qp = self.design.mpc.qp();
+        let (mut q, mut b) = (vec![0.0; qp.variables()], vec![0.0; qp.constraint_count()]);
+        self.design
+            .mpc
+            .qp_terms(&self.state.estimate, self.state.r_hat, &mut q, &mut b);
+        (q, b)
+    }
+
+    /// The method that solved the last control update's QP; `None` before the first update and
+    /// after an update with no usable solution.
+    pub fn last_method(&self) -> Option<QpMethod> {
+        self.state.last_method
     }
 
     /// Control updates solved by the fast path (unconstrained optimum feasible).
@@ -425,9 +623,37 @@ impl Controller {
         self.state.fast_path_solves
     }
 
-    /// Control updates that needed clarabel.
-    pub fn clarabel_solves(&self) -> u64 {
-        self.state.clarabel_solves
+    /// Control updates that needed the constrained QP (the unconstrained optimum violated a limit),
+    /// whatever solved them. The FMU reports this count as `clarabel_solves`, its name from before
+    /// the active-set solver.
+    pub fn constrained_solves(&self) -> u64 {
+        self.state.constrained_solves
+    }
+
+    /// Constrained updates solved by the active-set method.
+    pub fn active_set_solves(&self) -> u64 {
+        self.state.active_set_solves
+    }
+
+    /// Constrained updates where clarabel ran: the active-set method's fallback, or every one with
+    /// [`ConstrainedSolver::ClarabelOnly`].
+    pub fn clarabel_runs(&self) -> u64 {
+        self.state.clarabel_runs
+    }
+
+    /// Constrained updates where the active-set method gave no verified solution (then clarabel
+    /// ran).
+    pub fn active_set_failures(&self) -> u64 {
+        self.state.active_set_failures
+    }
+
+    /// Active-set iterations (constraint additions plus drops): the total over all constrained
+    /// updates and the most in one.
+    pub fn active_set_iterations(&self) -> (u64, u64) {
+        (
+            self.state.active_set_iterations,
+            self.state.max_active_set_iterations,
+        )
     }
 
     /// Takes the queued warnings (solver failures, reduced accuracy) for the FMU layer to log.

@@ -181,19 +181,21 @@ pub const X_HAT: Variable = Variable::output(
 pub const SOLVER_FAILURES: Variable = Variable::integer_output(
     19,
     "solver_failures",
-    "Number of control updates where clarabel did not report Solved (a safe command was applied and a warning logged)",
+    "Number of control updates where neither the active-set method nor its fallback clarabel solved the QP (a safe command was applied and a warning logged)",
 );
 /// Whether a constraint was active at the last update.
 pub const CONSTRAINT_ACTIVE: Variable = Variable::boolean_output(
     20,
     "constraint_active",
-    "The last control update had an active stroke or velocity constraint (solved by clarabel)",
+    "The last control update had an active stroke or velocity constraint (solved by the active-set method, clarabel its fallback)",
 );
-/// Control updates solved by clarabel so far.
+/// Control updates that needed the constrained QP so far (named when clarabel solved them all; now
+/// the active-set method does, clarabel being its fallback; the name stays for the hosts that
+/// read it).
 pub const CLARABEL_SOLVES: Variable = Variable::integer_output(
     21,
     "clarabel_solves",
-    "Number of control updates that needed clarabel (the rest used the unconstrained closed form)",
+    "Number of control updates that needed the constrained QP (active-set method, clarabel its fallback; the name is from before the active-set method); the rest used the unconstrained closed form",
 );
 
 /// The controller FMU model.
@@ -211,7 +213,7 @@ impl Model for ControllerFmu {
     const INFO: ModelInfo = ModelInfo {
         model_name: "srths.Controller",
         model_identifier: "srths_controller",
-        description: "Tracking controller of srths: model predictive control (clarabel QP) with a Kalman filter and quartic reference extrapolation",
+        description: "Tracking controller of srths: model predictive control (active-set QP, clarabel fallback) with a Kalman filter and quartic reference extrapolation",
         version: env!("CARGO_PKG_VERSION"),
         documentation: include_str!("../doc/index.html"),
         default_step: SIM_STEP,
@@ -274,7 +276,9 @@ impl Model for ControllerFmu {
         values.set_real(&X_HAT, c.estimated_displacement());
         values.set_integer(&SOLVER_FAILURES, saturating_i32(c.solver_failures()));
         values.set_boolean(&CONSTRAINT_ACTIVE, c.constraint_active());
-        values.set_integer(&CLARABEL_SOLVES, saturating_i32(c.clarabel_solves()));
+        // `clarabel_solves` keeps its name and meaning from before the active-set solver: the
+        // control updates that needed the constrained QP.
+        values.set_integer(&CLARABEL_SOLVES, saturating_i32(c.constrained_solves()));
     }
 
     fn do_step(

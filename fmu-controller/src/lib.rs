@@ -1,7 +1,8 @@
 //! The tracking controller of the hybrid model (MODEL.md section 3): polynomial extrapolation of
 //! the reference, a steady-state Kalman filter with an output-disturbance state, and a
-//! model-predictive controller solved as a condensed QP (closed-form fast path, clarabel when a
-//! constraint is active). Plain Rust, serde-serialisable, no FMI code.
+//! model-predictive controller solved as a condensed QP (closed-form fast path; when a constraint
+//! is active, a Goldfarb-Idnani active-set method with clarabel as its fallback). Plain Rust,
+//! serde-serialisable, no FMI code.
 //!
 //! - [`params`]: [`ControllerParams`] (SI units) with the nominal design;
 //! - [`controller`]: [`Controller`], stepped once per communication step (timing rules there);
@@ -17,7 +18,7 @@ pub mod mpc;
 pub mod params;
 pub mod qp;
 
-pub use controller::{Controller, ControllerState};
+pub use controller::{ConstrainedSolver, Controller, ControllerState};
 pub use metrics::TrackingMetrics;
 pub use params::ControllerParams;
 

@@ -17,7 +17,8 @@
 //! Fast path: the unconstrained minimiser U* = -H^-1 q is linear in (zeta, r_hat), and so are its
 //! predictions Y(U*) and V(U*). Their P x 5 maps are computed once, so a control update whose U*
 //! respects every limit (then U* solves the QP) costs three small affine maps and 2P comparisons,
-//! with no allocation; only an update with an active limit builds q and b for clarabel.
+//! with no allocation; only an update with an active limit builds q and b ([`MpcDesign::qp_terms`],
+//! also without allocation) for the active-set solver ([`crate::qp`]).
 
 use crate::discrete_model::DiscreteActuator;
 use crate::qp::DenseQp;
@@ -204,6 +205,43 @@ impl MpcDesign {
         })
     }
 
+    /// The QP's linear term q (as [`MpcDesign::linear_term`]) and bounds b(zeta) (as
+    /// [`MpcDesign::bounds`]: stroke rows in mm, velocity rows in mm/s) for the estimate zeta and
+    /// the extrapolated reference r_hat (mm), written into `q` (length P) and `b` (length 4P).
+    /// No allocation. Equal to the allocating pair up to the order of the floating-point sums.
+    pub fn qp_terms(&self, zeta: &Vector4<f64>, r_hat: f64, q: &mut [f64], b: &mut [f64]) {
+        let p = self.horizon;
+        for (i, qi) in q.iter_mut().enumerate() {
+            *qi = (0..ESTIMATE_LEN)
+                .map(|j| self.q_z[(i, j)] * zeta[j])
+                .sum::<f64>()
+                + self.q_r[i] * r_hat;
+        }
+        for i in 0..p {
+            let y0: f64 = (0..ESTIMATE_LEN).map(|j| self.s_yz[(i, j)] * zeta[j]).sum();
+            let v0: f64 = (0..ESTIMATE_LEN).map(|j| self.s_vz[(i, j)] * zeta[j]).sum();
+            b[i] = self.stroke_limit - y0;
+            b[p + i] = self.stroke_limit + y0;
+            b[2 * p + i] = self.velocity_limit - v0;
+            b[3 * p + i] = self.velocity_limit + v0;
+        }
+    }
+
+    /// Predicted measured displacement Y (mm) and velocity V (mm/s) at k+1..k+P under the plan U
+    /// (mm, length P), written into `y` and `v` (length P). No allocation.
+    pub fn predict_into(&self, zeta: &Vector4<f64>, u: &[f64], y: &mut [f64], v: &mut [f64]) {
+        for i in 0..self.horizon {
+            let mut yi: f64 = (0..ESTIMATE_LEN).map(|j| self.s_yz[(i, j)] * zeta[j]).sum();
+            let mut vi: f64 = (0..ESTIMATE_LEN).map(|j| self.s_vz[(i, j)] * zeta[j]).sum();
+            for (j, uj) in u.iter().enumerate() {
+                yi += self.s_yu[(i, j)] * uj;
+                vi += self.s_vu[(i, j)] * uj;
+            }
+            y[i] = yi;
+            v[i] = vi;
+        }
+    }
+
     /// Predicted measured displacement Y (mm) and velocity V (mm/s) at k+1..k+P under the plan U.
     pub fn predict(&self, zeta: &Vector4<f64>, u: &DVector<f64>) -> (DVector<f64>, DVector<f64>) {
         (
@@ -255,6 +293,32 @@ mod tests {
         let (ys, vs) = simulate(&model, &zeta, u1.as_slice());
         for i in 0..10 {
             assert!((y[i] - ys[i]).abs() < 1e-12 && (v[i] - vs[i]).abs() < 1e-10);
+        }
+    }
+
+    /// The allocation-free q, b and predictions equal the allocating ones up to summation order.
+    #[test]
+    fn qp_terms_and_predict_into_match_the_allocating_versions() {
+        let model = DiscreteActuator::new(&ActuatorModel::PAPER, 1.0 / 1024.0, 1.0 / 4096.0);
+        let mpc = MpcDesign::new(&model, 10, 64.072, 0.1, 250.0, 100.0).unwrap();
+        let zeta = Vector4::new(120.0, -85.0, 0.7, 118.0);
+        let r_hat = 300.0;
+        let (mut q, mut b) = (vec![0.0; 10], vec![0.0; 40]);
+        mpc.qp_terms(&zeta, r_hat, &mut q, &mut b);
+        let (qa, ba) = (mpc.linear_term(&zeta, r_hat), mpc.bounds(&zeta));
+        for i in 0..10 {
+            assert!((q[i] - qa[i]).abs() <= 1e-14 * qa.amax(), "q[{i}]");
+        }
+        for i in 0..40 {
+            assert!((b[i] - ba[i]).abs() <= 1e-14 * ba.amax(), "b[{i}]");
+        }
+        let u = DVector::from_fn(10, |i, _| 100.0 + 3.0 * i as f64);
+        let (mut y, mut v) = (vec![0.0; 10], vec![0.0; 10]);
+        mpc.predict_into(&zeta, u.as_slice(), &mut y, &mut v);
+        let (ya, va) = mpc.predict(&zeta, &u);
+        for i in 0..10 {
+            assert!((y[i] - ya[i]).abs() <= 1e-13 * ya.amax(), "y[{i}]");
+            assert!((v[i] - va[i]).abs() <= 1e-13 * va.amax(), "v[{i}]");
         }
     }
 

@@ -20,14 +20,15 @@ fn track(name: &str, target: &[f64]) -> TrackingMetrics {
         TrackingMetrics::compute(&record.measured[4096..], &record.target[4096..], H).unwrap();
     println!(
         "{name}: J1 = {:.4} ms, J2 = {:.4} %, J3 = {:.4} % (after 1 s: J2 = {:.4} %, J3 = {:.4} %); \
-         fast path {}, clarabel {}",
+         fast path {}, constrained {} (clarabel {})",
         m.j1_delay_ms,
         m.j2_rms_error_percent,
         m.j3_peak_error_percent,
         late.j2_rms_error_percent,
         late.j3_peak_error_percent,
         controller.fast_path_solves(),
-        controller.clarabel_solves()
+        controller.constrained_solves(),
+        controller.clarabel_runs()
     );
     assert_eq!(controller.solver_failures(), 0);
     assert!(m.j2_rms_error_percent <= 1.9, "J2 {m:?}");

@@ -62,12 +62,20 @@ fn constant_reference_has_no_steady_state_error() {
         .iter()
         .fold(0.0f64, |m, x| m.max((x - r).abs()));
     println!(
-        "constant 10 mm: max relative error over the last 0.5 s {:.3e}, clarabel solves {}",
+        "constant 10 mm: max relative error over the last 0.5 s {:.3e}, constrained solves {} \
+         (active set {}, clarabel {})",
         worst / r,
-        controller.clarabel_solves()
+        controller.constrained_solves(),
+        controller.active_set_solves(),
+        controller.clarabel_runs()
     );
     assert!(worst < 1e-6 * r, "steady-state error {worst} m");
-    // The 10 mm step was taken at the velocity limit, through clarabel, without failures.
-    assert!(controller.clarabel_solves() > 50);
+    // The 10 mm step was taken at the velocity limit, through the constrained QP (the active-set
+    // method, no fallback), without failures.
+    assert!(controller.constrained_solves() > 50);
+    assert_eq!(
+        controller.active_set_solves(),
+        controller.constrained_solves()
+    );
     assert_eq!(controller.solver_failures(), 0);
 }

@@ -18,7 +18,9 @@ fn main() {
         panic!("{e:#}\n(the benchmark needs the FMUs: run `bash scripts/build-fmus` first)")
     });
     let o = RealtimeOptions {
-        cpu: std::env::var("SRTHS_RT_CPU").ok().and_then(|c| c.parse().ok()),
+        cpu: std::env::var("SRTHS_RT_CPU")
+            .ok()
+            .and_then(|c| c.parse().ok()),
         ..s.system.study.realtime_options.clone()
     };
     let (_, report, _) = srths::run::realtime_run(

@@ -686,7 +686,13 @@ fn failed_samples_in_shards_are_reported_by_index_and_kept_as_failed_rows() {
         let s: usize = m[0].parse().unwrap();
         if failed.contains(&s) {
             assert_eq!(&m[12], "failed");
-            assert!(m[13].contains("structure"), "reason: {}", &m[13]);
+            // The reason names the unit that failed (L_c <= 0 is refused by the structure; a
+            // frame so soft that the damper's state diverges fails there).
+            assert!(
+                ["structure", "damper"].iter().any(|u| m[13].contains(u)),
+                "reason: {}",
+                &m[13]
+            );
             assert!((7..12).all(|j| m[j].is_empty()), "{m:?}");
             assert!(o.contains(&format!("sample {s} failed: ")), "{o}");
         } else {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.Controller" guid="{007795d0-5582-7e51-003f-c90a6303ce35}" description="Tracking controller of srths: model predictive control (clarabel QP) with a Kalman filter and quartic reference extrapolation" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.Controller" guid="{4daa3b58-cabe-ab48-7983-1ba57a77ab4e}" description="Tracking controller of srths: model predictive control (active-set QP, clarabel fallback) with a Kalman filter and quartic reference extrapolation" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
@@ -94,15 +94,15 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="solver_failures" valueReference="19" description="Number of control updates where clarabel did not report Solved (a safe command was applied and a warning logged)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="solver_failures" valueReference="19" description="Number of control updates where neither the active-set method nor its fallback clarabel solved the QP (a safe command was applied and a warning logged)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="constraint_active" valueReference="20" description="The last control update had an active stroke or velocity constraint (solved by clarabel)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="constraint_active" valueReference="20" description="The last control update had an active stroke or velocity constraint (solved by the active-set method, clarabel its fallback)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="clarabel_solves" valueReference="21" description="Number of control updates that needed clarabel (the rest used the unconstrained closed form)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="clarabel_solves" valueReference="21" description="Number of control updates that needed the constrained QP (active-set method, clarabel its fallback; the name is from before the active-set method); the rest used the unconstrained closed form" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
