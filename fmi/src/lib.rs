@@ -6,6 +6,13 @@
 //! panic barrier ([`abi`]), and the model description generated from the variable table
 //! ([`description`]). A model crate stays a plain Rust library; a thin `cdylib` crate per FMU
 //! calls [`export_fmu!`] to emit the 34 C symbols, so the master can link all models at once.
+//!
+//! A complete minimal model to start a new FMU from (a first-order lag: parameters, an input,
+//! outputs, the variable table, the [`Model`] impl, the cdylib with [`export_fmu!`], packaging,
+//! a doctest that runs it through [`Instance`], and an fmpy-validated test) is the workspace
+//! member `examples/minimal-fmu/` (crate `example-lag`).
+
+#![deny(missing_docs)]
 
 pub mod abi;
 pub mod description;

@@ -1,5 +1,5 @@
 //! The structure as an FMI 2.0 Co-Simulation model: its variable table (the single source of
-//! the model description) and the [`Model`] implementation. The C exports are in the thin
+//! the model description) and the [`Model`](srths_fmi::Model) implementation. The C exports are in the thin
 //! `fmu-structure/fmu` crate.
 
 use serde::{Deserialize, Serialize};

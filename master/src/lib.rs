@@ -9,6 +9,7 @@ pub mod coupling;
 pub mod excitation;
 pub mod fmu_backend;
 pub mod hybrid;
+#[deny(missing_docs)]
 pub mod importer;
 pub mod plots;
 pub mod qoi;

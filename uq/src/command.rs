@@ -76,41 +76,60 @@ impl SurrogateArgs {
 /// PCE part of a QoI's report.
 #[derive(Debug, Clone, Serialize)]
 pub struct PceReport {
+    /// Relative error on the validation runs: sum (y - y_hat)^2 / sum (y - mean y)^2.
     pub validation_error: f64,
+    /// Corrected leave-one-out error on the training runs (relative to Var y).
     pub loo_corrected: f64,
+    /// Plain leave-one-out error on the training runs (relative to Var y).
     pub loo: f64,
+    /// Selected maximal total degree.
     pub degree: u32,
+    /// Selected q-norm of the hyperbolic truncation.
     pub q_norm: f64,
+    /// Number of terms of the sparse expansion.
     pub terms: usize,
+    /// Mean of the expansion (the QoI's unit).
     pub mean: f64,
+    /// Standard deviation of the expansion (the QoI's unit).
     pub std: f64,
     /// Analytic Sobol' indices from the coefficients.
     pub sobol: SobolIndices,
     /// Monte Carlo Sobol' indices of the PCE (cross-check).
     pub sobol_mc: SobolMc,
+    /// Wall-clock time of the fit (s).
     pub fit_seconds: f64,
 }
 
 /// Kriging part of a QoI's report.
 #[derive(Debug, Clone, Serialize)]
 pub struct KrigingReport {
+    /// Relative error of the mean predictor on the validation runs: sum (y - y_hat)^2 /
+    /// sum (y - mean y)^2.
     pub validation_error: f64,
+    /// Leave-one-out error on the training runs (relative to the sum of squared deviations).
     pub loo: f64,
-    /// Kernel that won (smallest LOO error) and all candidates (name, log-likelihood, LOO).
+    /// Kernel that won (smallest LOO error).
     pub kernel: String,
+    /// Every candidate kernel tried: (name, log-likelihood, LOO error).
     pub candidates: Vec<(String, f64, f64)>,
     /// Correlation lengths in standardised input units.
     pub theta: Vec<f64>,
+    /// Maximised concentrated log-likelihood.
     pub log_likelihood: f64,
+    /// Nugget actually used (relative to the process variance).
     pub nugget: f64,
+    /// Monte Carlo Sobol' indices of the mean predictor.
     pub sobol_mc: SobolMc,
+    /// Wall-clock time of the fit, kernel selection included (s).
     pub fit_seconds: f64,
 }
 
 /// Sample moments.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Moments {
+    /// Mean (the QoI's unit).
     pub mean: f64,
+    /// Standard deviation, with the n - 1 denominator (the QoI's unit).
     pub std: f64,
 }
 
@@ -135,7 +154,9 @@ pub struct QoiReport {
     pub label: String,
     /// Moments of the ok runs.
     pub runs: Moments,
+    /// The sparse polynomial chaos expansion.
     pub pce: PceReport,
+    /// The universal Kriging surrogate.
     pub kriging: KrigingReport,
     /// "pce" or "kriging": smaller validation error.
     pub chosen: String,
@@ -146,27 +167,38 @@ pub struct QoiReport {
     pub total_indices: Vec<f64>,
     /// Density of the chosen surrogate's samples.
     pub density: Density,
+    /// Wall-clock time of the density samples, their evaluation and the KDE (s).
     pub density_seconds: f64,
 }
 
 /// Report of `srths surrogate`.
 #[derive(Debug, Clone, Serialize)]
 pub struct SurrogateReport {
+    /// The campaign results CSV read.
     pub results_file: String,
+    /// Runs that succeeded (the surrogates' data).
     pub ok_runs: usize,
+    /// Runs that failed (skipped).
     pub failed_runs: usize,
+    /// Ok runs used for training.
     pub train_runs: usize,
+    /// Ok runs held out for validation.
     pub validation_runs: usize,
+    /// [`SurrogateArgs::seed`].
     pub seed: u64,
+    /// Surrogate samples per QoI for the densities.
     pub density_samples: usize,
     /// Names of the inputs, in the order of every per-input vector of the report.
     pub inputs: Vec<String>,
     /// The inputs in full: name, distribution, unit, label.
     pub marginals: Vec<Marginal>,
+    /// One report per QoI, in the order of [`SurrogateArgs::qois`].
     pub qois: Vec<QoiReport>,
     /// The reference total indices of [`SurrogateArgs::reference_totals`], if any.
     pub reference_totals: Option<ReferenceTotals>,
+    /// The figure files written (empty without [`SurrogateArgs::figures`]).
     pub figures: Vec<String>,
+    /// Path of this report as JSON (`surrogate_report.json` in the output directory).
     pub json: String,
 }
 

@@ -26,11 +26,26 @@ pub enum Distribution {
     /// Lognormal with the given mean and standard deviation of the variable itself (not of its
     /// logarithm): sigma_ln^2 = ln(1 + (std/mean)^2), mu_ln = ln(mean) - sigma_ln^2 / 2.
     /// Support x > 0.
-    Lognormal { mean: f64, std: f64 },
+    Lognormal {
+        /// Mean of the variable (its unit; > 0).
+        mean: f64,
+        /// Standard deviation of the variable (its unit; > 0).
+        std: f64,
+    },
     /// Normal (Gaussian) with mean and standard deviation. Support: every finite x.
-    Normal { mean: f64, std: f64 },
+    Normal {
+        /// Mean (the variable's unit).
+        mean: f64,
+        /// Standard deviation (the variable's unit; > 0).
+        std: f64,
+    },
     /// Uniform on [lower, upper] (lower < upper, both finite).
-    Uniform { lower: f64, upper: f64 },
+    Uniform {
+        /// Lower bound (the variable's unit).
+        lower: f64,
+        /// Upper bound (the variable's unit).
+        upper: f64,
+    },
     /// Normal truncated to [lower, upper]. **`mean` and `std` are those of the parent
     /// (untruncated) normal N(mean, std^2), not of the truncated variable**; the truncated
     /// variable's own moments are [`Distribution::mean`] and [`Distribution::std`]. Both bounds
@@ -39,9 +54,13 @@ pub enum Distribution {
     /// beta = (upper - mean) / std). Support: lower < x < upper (the bounds themselves have
     /// probability zero and map to -inf / +inf in the standard space).
     TruncatedNormal {
+        /// Mean of the parent normal (the variable's unit).
         mean: f64,
+        /// Standard deviation of the parent normal (the variable's unit; > 0).
         std: f64,
+        /// Lower truncation bound (the variable's unit).
         lower: f64,
+        /// Upper truncation bound (the variable's unit).
         upper: f64,
     },
 }
@@ -560,9 +579,19 @@ impl std::fmt::Display for Distribution {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StandardMap {
     /// u = (ln x - lambda) / zeta
-    Log { lambda: f64, inv_zeta: f64 },
+    Log {
+        /// lambda: mean of ln x.
+        lambda: f64,
+        /// 1 / zeta, zeta the standard deviation of ln x.
+        inv_zeta: f64,
+    },
     /// u = (x - shift) * inv_scale
-    Affine { shift: f64, inv_scale: f64 },
+    Affine {
+        /// Subtracted first (the variable's unit).
+        shift: f64,
+        /// Then multiplied by (1 / the variable's unit).
+        inv_scale: f64,
+    },
     /// u = Phi^-1(F(x)) of a truncated normal
     TruncatedNormal(TruncatedNormalMap),
 }
@@ -655,6 +684,7 @@ impl Marginal {
 /// Independent joint input: a list of marginals.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
+    /// The marginals, in the order of every input vector (a design row, a sample).
     pub marginals: Vec<Marginal>,
 }
 

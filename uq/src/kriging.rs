@@ -44,7 +44,9 @@ pub enum Anisotropy {
 /// A correlation kernel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Kernel {
+    /// Matern smoothness.
     pub family: MaternFamily,
+    /// How the correlation lengths combine.
     pub anisotropy: Anisotropy,
 }
 
@@ -129,12 +131,15 @@ pub struct KrigingOptions {
     /// Initial nugget (relative to the unit process variance), raised tenfold while the
     /// correlation matrix is not positive definite, up to `max_nugget`.
     pub nugget: f64,
+    /// Largest nugget tried (relative to the unit process variance) before the fit fails.
     pub max_nugget: f64,
-    /// Differential evolution: population size (0: 2 x dims, at least 12) and generations.
+    /// Differential evolution: population size (0: 2 x dims, at least 12).
     pub population: usize,
+    /// Differential evolution: number of generations.
     pub generations: usize,
-    /// BFGS iterations of each local refinement, and how many of the best DE points start one.
+    /// BFGS iterations of each local refinement.
     pub local_iterations: usize,
+    /// How many of the best differential-evolution points start a local refinement.
     pub local_starts: usize,
     /// Seed of the global optimiser.
     pub seed: u64,
@@ -170,11 +175,13 @@ impl Default for KrigingOptions {
 pub struct KrigingData {
     /// Standardised inputs (rows).
     pub x: Vec<Vec<f64>>,
+    /// Observations, not standardised (the QoI's unit).
     pub y: DVector<f64>,
     /// Trend matrix (n x p).
     pub f: DMatrix<f64>,
-    /// Input means and standard deviations used for standardisation.
+    /// Input means used for standardisation (x_std = (x - shift) / scale), one per input.
     pub shift: Vec<f64>,
+    /// Input standard deviations used for standardisation, one per input.
     pub scale: Vec<f64>,
     /// Coordinate differences of all pairs j < i (pairs row by row), input by input
     /// (`diffs_by_input[k * pairs + pair]`), and their squares.
@@ -465,7 +472,9 @@ fn bfgs_local(
 /// A fitted universal Kriging model.
 #[derive(Debug, Clone)]
 pub struct Kriging {
+    /// The training data, in standardised coordinates.
     pub data: KrigingData,
+    /// The selected kernel (smallest LOO error among the candidates).
     pub kernel: Kernel,
     /// Correlation lengths in standardised input units.
     pub theta: Vec<f64>,

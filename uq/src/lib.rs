@@ -4,6 +4,8 @@
 //! Nothing here is specific to one campaign: the inputs and QoIs are arguments (the paper's
 //! campaign is a test fixture in [`synthetic`]).
 
+#![deny(missing_docs)]
+
 pub mod basis;
 pub mod command;
 mod dense;

@@ -82,8 +82,9 @@ pub struct Pce {
     pub basis: Basis,
     /// ... and their coefficients (the first multi-index is the constant).
     pub coefficients: Vec<f64>,
-    /// Selected maximal degree and q-norm.
+    /// Selected maximal total degree.
     pub degree: u32,
+    /// Selected q-norm of the hyperbolic truncation.
     pub q_norm: f64,
     /// Corrected leave-one-out error of the selected expansion (relative to Var y).
     pub loo_corrected: f64,

@@ -13,12 +13,15 @@ use std::sync::OnceLock;
 
 /// One histogram panel: values and axis label.
 pub struct Histogram<'a> {
+    /// Axis label, with the unit.
     pub label: String,
+    /// The values to bin.
     pub values: &'a [f64],
 }
 
 /// One density panel of Fig. 9.
 pub struct DensityPanel<'a> {
+    /// Axis label, with the unit.
     pub label: String,
     /// The runs (histogram, density-normalised).
     pub runs: &'a [f64],
@@ -28,7 +31,9 @@ pub struct DensityPanel<'a> {
 
 /// Total Sobol' indices of Fig. 10: input names and, per QoI, (legend, totals).
 pub struct SobolBars<'a> {
+    /// Input names, one bar group each.
     pub inputs: &'a [String],
+    /// Per QoI: (legend, total index of each input, in the order of `inputs`).
     pub series: Vec<(String, Vec<f64>)>,
 }
 

@@ -85,6 +85,7 @@ pub fn check_columns(inputs: &Inputs, qois: &[QoiSpec]) -> Result<(), String> {
 /// The successful runs of a campaign.
 #[derive(Debug, Clone)]
 pub struct CampaignResults {
+    /// The results CSV read.
     pub path: PathBuf,
     /// Sample ids of the ok rows.
     pub samples: Vec<u64>,

@@ -40,15 +40,20 @@ impl Default for SobolMcOptions {
 /// An estimate with its bootstrap interval.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Estimate {
+    /// The point estimate.
     pub value: f64,
+    /// Lower bound of the bootstrap interval (at [`SobolMcOptions::confidence`]).
     pub low: f64,
+    /// Upper bound of the bootstrap interval.
     pub high: f64,
 }
 
 /// Monte Carlo Sobol' indices.
 #[derive(Debug, Clone, Serialize)]
 pub struct SobolMc {
+    /// First-order indices S_i, one per input in the order of the inputs.
     pub first: Vec<Estimate>,
+    /// Total indices S_Ti, one per input in the order of the inputs.
     pub total: Vec<Estimate>,
     /// (i, j, S_ij) for i < j (empty unless requested).
     pub second: Vec<(usize, usize, Estimate)>,

@@ -38,8 +38,11 @@ pub fn ishigami_indices(a: f64, b: f64) -> (Vec<f64>, Vec<f64>, f64) {
 /// is linear in the standard normal variables: y = exp(c0 + sum b_i U_i), b_i = a_i zeta_i.
 #[derive(Debug, Clone)]
 pub struct PowerProduct {
+    /// The lognormal inputs x_i.
     pub inputs: Inputs,
+    /// The exponents a_i, one per input.
     pub exponents: Vec<f64>,
+    /// The factor c (the unit of y).
     pub scale: f64,
 }
 

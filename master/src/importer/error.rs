@@ -6,11 +6,17 @@ use std::path::PathBuf;
 /// `fmi2Status`, the return code of most FMI 2.0 functions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
+    /// fmi2OK (0).
     Ok,
+    /// fmi2Warning (1): the call succeeded, something is worth a look.
     Warning,
+    /// fmi2Discard (2): the call's result is not usable (e.g. a step the FMU could not finish).
     Discard,
+    /// fmi2Error (3): the call failed; the instance may still be reset or freed.
     Error,
+    /// fmi2Fatal (4), or a code outside the standard's: the FMU may not be called again.
     Fatal,
+    /// fmi2Pending (5): an asynchronous step is still running.
     Pending,
 }
 
@@ -64,78 +70,150 @@ impl fmt::Display for LoggedMessages {
 /// (its file) or the instance, so that a campaign's error report is self-explanatory.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
+    /// Reading or unpacking the FMU's files failed.
     #[error("FMU {fmu}: {context}: {source}")]
     Io {
+        /// The FMU (its file).
         fmu: String,
+        /// What was being done.
         context: String,
+        /// The I/O error.
         #[source]
         source: std::io::Error,
     },
+    /// The file is not a readable zip archive.
     #[error("FMU {fmu}: not a valid FMU archive: {source}")]
     Archive {
+        /// The FMU (its file).
         fmu: String,
+        /// The zip error.
         #[source]
         source: zip::result::ZipError,
     },
+    /// `modelDescription.xml` is missing, malformed or breaks an FMI 2.0 rule.
     #[error("FMU {fmu}: modelDescription.xml: {message}")]
-    ModelDescription { fmu: String, message: String },
+    ModelDescription {
+        /// The FMU (its file).
+        fmu: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The model description's `fmiVersion` is not 2.0.
     #[error("FMU {fmu}: fmiVersion is \"{found}\"; this importer supports FMI 2.0 only")]
-    UnsupportedVersion { fmu: String, found: String },
+    UnsupportedVersion {
+        /// The FMU (its file).
+        fmu: String,
+        /// The `fmiVersion` found.
+        found: String,
+    },
+    /// The FMU is not a Co-Simulation FMU (Model Exchange only).
     #[error(
         "FMU {fmu}: modelDescription.xml has no <CoSimulation> element; this importer supports \
          FMI 2.0 Co-Simulation FMUs only"
     )]
-    NotCoSimulation { fmu: String },
+    NotCoSimulation {
+        /// The FMU (its file).
+        fmu: String,
+    },
+    /// The archive has no shared library for the running platform.
     #[error("FMU {fmu}: no binary for this platform: {path} does not exist")]
-    MissingBinary { fmu: String, path: PathBuf },
+    MissingBinary {
+        /// The FMU (its file).
+        fmu: String,
+        /// The path looked for, `binaries/<platform>/<modelIdentifier>.so`.
+        path: PathBuf,
+    },
+    /// The dynamic loader refused the shared library.
     #[error("FMU {fmu}: cannot load {path}: {message}")]
     Load {
+        /// The FMU (its file).
         fmu: String,
+        /// The shared library.
         path: PathBuf,
+        /// The loader's message.
         message: String,
     },
+    /// The shared library lacks an FMI 2.0 Co-Simulation function.
     #[error("FMU {fmu}: symbol {symbol} missing in {path}")]
     MissingSymbol {
+        /// The FMU (its file).
         fmu: String,
+        /// The missing C symbol (`fmi2DoStep`, ...).
         symbol: &'static str,
+        /// The shared library.
         path: PathBuf,
     },
+    /// A variable name that is not in the model description.
     #[error("FMU {fmu}: no variable named \"{name}\"")]
-    UnknownVariable { fmu: String, name: String },
+    UnknownVariable {
+        /// The FMU (its file).
+        fmu: String,
+        /// The name asked for.
+        name: String,
+    },
+    /// A variable used with another type than the one it is declared with.
     #[error("FMU {fmu}: variable \"{name}\" is of type {found}, not {expected}")]
     WrongType {
+        /// The FMU (its file).
         fmu: String,
+        /// The variable.
         name: String,
+        /// The type the caller asked for (`Real`, `Integer`, ...).
         expected: &'static str,
+        /// The declared type.
         found: &'static str,
     },
+    /// The FMU needs something this importer does not do.
     #[error("FMU {fmu}: {reason}")]
-    Unsupported { fmu: String, reason: String },
+    Unsupported {
+        /// The FMU (its file).
+        fmu: String,
+        /// What is not supported.
+        reason: String,
+    },
+    /// fmi2Instantiate returned no instance.
     #[error("FMU {fmu}: fmi2Instantiate of instance \"{instance}\" failed; {messages}")]
     Instantiate {
+        /// The FMU (its file).
         fmu: String,
+        /// The instance name passed.
         instance: String,
+        /// What the FMU logged during the call.
         messages: LoggedMessages,
     },
+    /// An FMI call returned fmi2Discard, fmi2Error, fmi2Fatal or fmi2Pending (see the status
+    /// policy in [`super::instance`]).
     #[error("instance \"{instance}\": {function} returned {status}; {messages}")]
     Call {
+        /// The instance name.
         instance: String,
+        /// The FMI function called.
         function: &'static str,
+        /// The status it returned.
         status: Status,
+        /// What the FMU logged during the call.
         messages: LoggedMessages,
     },
+    /// The caller's arguments were rejected before the FMU was called (e.g. slices of
+    /// different lengths, a string with a NUL byte).
     #[error("instance \"{instance}\": {function}: {message}")]
     Argument {
+        /// The instance name.
         instance: String,
+        /// The FMI function called.
         function: &'static str,
+        /// What is wrong.
         message: String,
     },
+    /// A call after an earlier one returned fmi2Fatal: refused without calling the FMU.
     #[error(
         "instance \"{instance}\": cannot call {function}: an earlier call returned fmi2Fatal, the \
          FMU may not be called again"
     )]
     AfterFatal {
+        /// The instance name.
         instance: String,
+        /// The FMI function that was not called.
         function: &'static str,
     },
 }

@@ -107,6 +107,7 @@ impl Fmu {
         &self.shared.resource_location
     }
 
+    /// The parsed and checked `modelDescription.xml`.
     pub fn model_description(&self) -> &ModelDescription {
         &self.shared.model_description
     }

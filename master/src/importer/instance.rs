@@ -44,9 +44,13 @@ unsafe impl Send for FmuState {}
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(i32)]
 pub enum StatusKind {
+    /// fmi2DoStepStatus: the status of an asynchronous fmi2DoStep.
     DoStepStatus = 0,
+    /// fmi2PendingStatus: what a pending step is doing (a string).
     PendingStatus = 1,
+    /// fmi2LastSuccessfulTime: the time the last step reached (s).
     LastSuccessfulTime = 2,
+    /// fmi2Terminated: whether the FMU wants the simulation to end.
     Terminated = 3,
 }
 
@@ -133,6 +137,7 @@ impl Instance {
         &self.name
     }
 
+    /// The model description of the FMU this instance belongs to.
     pub fn model_description(&self) -> &ModelDescription {
         &self.shared.model_description
     }

@@ -18,99 +18,154 @@ pub type ValueReference = u32;
 pub struct ModelDescription {
     /// Always "2.0" (anything else is rejected).
     pub fmi_version: String,
+    /// The `modelName` attribute.
     pub model_name: String,
+    /// The `guid` attribute, passed back to fmi2Instantiate.
     pub guid: String,
+    /// The `description` attribute, if any.
     pub description: Option<String>,
+    /// The `generationTool` attribute, if any.
     pub generation_tool: Option<String>,
+    /// The `variableNamingConvention` attribute (default `flat`).
     pub variable_naming_convention: NamingConvention,
+    /// The `<CoSimulation>` element.
     pub co_simulation: CoSimulation,
+    /// The `<UnitDefinitions>`, in document order.
     pub unit_definitions: Vec<Unit>,
+    /// The `<DefaultExperiment>`, if any.
     pub default_experiment: Option<DefaultExperiment>,
     /// In document order: index i is the ScalarVariable that ModelStructure calls i + 1.
     pub variables: Vec<Variable>,
+    /// The `<ModelStructure>`.
     pub model_structure: ModelStructure,
     /// How errors name this FMU (its file name, or what the caller gave to `parse`).
     source: String,
     by_name: HashMap<String, usize>,
 }
 
+/// `variableNamingConvention`: how variable names are formed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NamingConvention {
+    /// `flat`: a name is any string.
     Flat,
+    /// `structured`: names follow the FMI 2.0 structured-name grammar (`a.b[1]`).
     Structured,
 }
 
 /// The `<CoSimulation>` element: the model identifier and the capability flags (absent = false).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoSimulation {
-    /// Stem of the binary: binaries/<platform>/<model_identifier>.so
+    /// Stem of the binary: `binaries/<platform>/<model_identifier>.so`.
     pub model_identifier: String,
+    /// `needsExecutionTool`.
     pub needs_execution_tool: bool,
+    /// `canHandleVariableCommunicationStepSize`.
     pub can_handle_variable_communication_step_size: bool,
+    /// `canInterpolateInputs`.
     pub can_interpolate_inputs: bool,
+    /// `maxOutputDerivativeOrder` (absent = 0).
     pub max_output_derivative_order: u32,
+    /// `canRunAsynchronuously` (the standard's spelling).
     pub can_run_asynchronuously: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
     pub can_be_instantiated_only_once_per_process: bool,
+    /// `canNotUseMemoryManagementFunctions`.
     pub can_not_use_memory_management_functions: bool,
+    /// `canGetAndSetFMUstate`.
     pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate`.
     pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivative`.
     pub provides_directional_derivative: bool,
 }
 
 /// A `<Unit>` of `<UnitDefinitions>`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unit {
+    /// The unit's name, as variables refer to it (`N.s/m`).
     pub name: String,
+    /// Its `<BaseUnit>`, if given.
     pub base_unit: Option<BaseUnit>,
 }
 
 /// `<BaseUnit>`: value in SI = factor * value + offset, with the SI exponents given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BaseUnit {
+    /// Exponent of kilogram.
     pub kg: i32,
+    /// Exponent of metre.
     pub m: i32,
+    /// Exponent of second.
     pub s: i32,
+    /// Exponent of ampere.
     pub a: i32,
+    /// Exponent of kelvin.
     pub k: i32,
+    /// Exponent of mole.
     pub mol: i32,
+    /// Exponent of candela.
     pub cd: i32,
+    /// Exponent of radian.
     pub rad: i32,
+    /// Factor of the conversion to SI (default 1).
     pub factor: f64,
+    /// Offset of the conversion to SI, in SI units (default 0).
     pub offset: f64,
 }
 
 /// `<DefaultExperiment>`; times in s.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DefaultExperiment {
+    /// `startTime` (s).
     pub start_time: Option<f64>,
+    /// `stopTime` (s).
     pub stop_time: Option<f64>,
+    /// `tolerance` (relative, dimensionless).
     pub tolerance: Option<f64>,
+    /// `stepSize`: the suggested communication step (s).
     pub step_size: Option<f64>,
 }
 
+/// FMI 2.0 `causality` of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
+    /// `parameter`: set by the environment before initialisation.
     Parameter,
+    /// `calculatedParameter`: computed by the FMU from the parameters.
     CalculatedParameter,
+    /// `input`: set by the environment at communication points.
     Input,
+    /// `output`: computed by the FMU, may be read by the environment.
     Output,
+    /// `local` (the default): internal, readable for inspection only.
     Local,
+    /// `independent`: the independent variable (time).
     Independent,
 }
 
+/// FMI 2.0 `variability` of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
+    /// `constant`: never changes.
     Constant,
+    /// `fixed`: fixed after initialisation.
     Fixed,
+    /// `tunable`: may change between steps, by the environment.
     Tunable,
+    /// `discrete`: changes only at events / communication points.
     Discrete,
+    /// `continuous` (the default): only Real variables.
     Continuous,
 }
 
+/// FMI 2.0 `initial` attribute: how the start value is used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
+    /// `exact`: initialised with the start value.
     Exact,
+    /// `approx`: the start value is an iteration start.
     Approx,
+    /// `calculated`: computed by the FMU during initialisation.
     Calculated,
 }
 
@@ -122,36 +177,57 @@ pub enum Initial {
 /// [min, max] (FMI 2.0, section 2.2.7).
 #[derive(Debug, Clone, PartialEq)]
 pub enum VariableType {
+    /// `<Real>`.
     Real {
+        /// Start value, if given.
         start: Option<f64>,
+        /// Unit, a name of `<UnitDefinitions>`.
         unit: Option<String>,
+        /// Smallest allowed value (the unit's).
         min: Option<f64>,
+        /// Largest allowed value (the unit's).
         max: Option<f64>,
+        /// The `declaredType` (a `<TypeDefinitions>` name), if any.
         declared_type: Option<String>,
         /// 1-based index of the state this variable is the derivative of.
         derivative: Option<usize>,
     },
+    /// `<Integer>`.
     Integer {
+        /// Start value, if given.
         start: Option<i32>,
+        /// Smallest allowed value.
         min: Option<i32>,
+        /// Largest allowed value.
         max: Option<i32>,
+        /// The `declaredType` (a `<TypeDefinitions>` name), if any.
         declared_type: Option<String>,
     },
+    /// `<Boolean>`.
     Boolean {
+        /// Start value, if given.
         start: Option<bool>,
+        /// The `declaredType` (a `<TypeDefinitions>` name), if any.
         declared_type: Option<String>,
     },
+    /// `<String>`.
     String {
+        /// Start value, if given.
         start: Option<String>,
+        /// The `declaredType` (a `<TypeDefinitions>` name), if any.
         declared_type: Option<String>,
     },
+    /// `<Enumeration>` (its values are Integers).
     Enumeration {
+        /// Start value, if given.
         start: Option<i32>,
+        /// The `declaredType`, required for Enumerations.
         declared_type: String,
     },
 }
 
 impl VariableType {
+    /// The FMI type name: `Real`, `Integer`, `Boolean`, `String` or `Enumeration`.
     pub fn name(&self) -> &'static str {
         match self {
             VariableType::Real { .. } => "Real",
@@ -166,8 +242,11 @@ impl VariableType {
 /// A `<ScalarVariable>`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
+    /// The variable's name (unique in the model description).
     pub name: String,
+    /// The `valueReference`.
     pub value_reference: ValueReference,
+    /// The `description` attribute, if any.
     pub description: Option<String>,
     /// Default `local`.
     pub causality: Causality,
@@ -175,6 +254,7 @@ pub struct Variable {
     pub variability: Variability,
     /// As written; `None` when the attribute is absent (the standard then implies a default).
     pub initial: Option<Initial>,
+    /// Its base type, start value and type attributes.
     pub variable_type: VariableType,
 }
 
@@ -216,14 +296,18 @@ impl Variable {
 /// `<ModelStructure>`: indices are 0-based positions in `ModelDescription::variables`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModelStructure {
+    /// `<Outputs>`: every output, with its dependencies.
     pub outputs: Vec<Unknown>,
+    /// `<Derivatives>`: every state derivative.
     pub derivatives: Vec<Unknown>,
+    /// `<InitialUnknowns>`: what initialisation computes.
     pub initial_unknowns: Vec<Unknown>,
 }
 
 /// An `<Unknown>`: a variable and (if given) the variables it depends on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unknown {
+    /// The variable (0-based position in `ModelDescription::variables`).
     pub variable: usize,
     /// `None`: the attribute is absent (dependence on all knowns must be assumed).
     pub dependencies: Option<Vec<usize>>,
