@@ -332,7 +332,7 @@ fn session(c: &Common) -> Result<Session> {
     Ok(s)
 }
 
-fn figure_signals(system: &System) -> FigureSignals {
+fn figure_signals(system: &System, record_name: &str) -> FigureSignals {
     let s = &system.study;
     FigureSignals {
         ground: s
@@ -351,6 +351,12 @@ fn figure_signals(system: &System) -> FigureSignals {
             .iter()
             .find(|q| matches!(q.stat, Stat::J1 | Stat::J2 | Stat::J3))
             .map(|q| (q.target.clone().unwrap_or_default(), q.signal.clone())),
+        context: format!(
+            "{}; {} x {}",
+            s.title,
+            record_name,
+            system.excitation_for(None).intensity
+        ),
     }
 }
 
@@ -394,7 +400,11 @@ fn run(a: &RunArgs) -> Result<()> {
         serde_json::to_string_pretty(&summary)? + "\n",
     )?;
     if a.plots {
-        srths::plots::run_figures(&out.series, &figure_signals(&s.system), &a.out)?;
+        srths::plots::run_figures(
+            &out.series,
+            &figure_signals(&s.system, &s.record.name),
+            &a.out,
+        )?;
     }
     for ((q, v), unit) in s
         .system

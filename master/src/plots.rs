@@ -17,7 +17,7 @@ struct Curve<'a> {
 /// A time-history figure: curves over `t`, scaled by `scale` for display.
 struct Figure<'a> {
     file_stem: &'a str,
-    title: &'a str,
+    title: String,
     y_label: &'a str,
     scale: f64,
     curves: Vec<Curve<'a>>,
@@ -78,7 +78,7 @@ where
     }
     let pad = 0.05 * (hi - lo).max(1e-12);
     let mut chart = ChartBuilder::on(&area)
-        .caption(f.title, ("sans-serif", 24))
+        .caption(&f.title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
@@ -88,6 +88,8 @@ where
         .configure_mesh()
         .x_desc("time (s)")
         .y_desc(f.y_label)
+        .x_label_formatter(&|v| plain(*v))
+        .y_label_formatter(&|v| plain(*v))
         .label_style(("sans-serif", 15))
         .draw()
         .map_err(|e| anyhow!("{e:?}"))?;
@@ -115,6 +117,21 @@ where
     Ok(())
 }
 
+/// A tick label as a plain number with three significant digits (no exponent: the axes are
+/// in engineering units, mm, kN, m/s^2, s).
+pub fn plain(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return "0".into();
+    }
+    let digits = (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let t = format!("{v:.digits$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
 fn write_both(dir: &Path, t: &[f64], f: &Figure) -> Result<Vec<PathBuf>> {
     let png = dir.join(format!("{}.png", f.file_stem));
     let svg = dir.join(format!("{}.svg", f.file_stem));
@@ -139,6 +156,8 @@ pub struct FigureSignals {
     pub force: Option<String>,
     /// Fig. 7: the tracking pair (target, measured), displacements (m).
     pub tracking: Option<(String, String)>,
+    /// What every caption says besides its figure: the study, the record and its intensity.
+    pub context: String,
 }
 
 impl FigureSignals {
@@ -148,6 +167,7 @@ impl FigureSignals {
             ground: Some("a_g_m_s2".into()),
             force: Some("f_N".into()),
             tracking: Some(("x1_m".into(), "x_m_m".into())),
+            context: "paper study, El Centro 1940 N-S x 0.4".into(),
         }
     }
 }
@@ -162,7 +182,7 @@ pub fn run_figures(series: &Series, which: &FigureSignals, dir: &Path) -> Result
     if let Some(g) = &which.ground {
         figures.push(Figure {
             file_stem: "fig4_ground_motion",
-            title: "Fig. 4: ground acceleration",
+            title: format!("Fig. 4: ground acceleration ({})", which.context),
             y_label: "a_g (m/s^2)",
             scale: 1.0,
             curves: vec![Curve {
@@ -176,9 +196,9 @@ pub fn run_figures(series: &Series, which: &FigureSignals, dir: &Path) -> Result
     if let Some(f) = &which.force {
         figures.push(Figure {
             file_stem: "fig5_damper_force",
-            title: "Fig. 5: MR damper force",
-            y_label: "f (N)",
-            scale: 1.0,
+            title: format!("Fig. 5: MR damper force ({})", which.context),
+            y_label: "f (kN)",
+            scale: 1e-3,
             curves: vec![Curve {
                 label: f,
                 y: series.column(f)?,
@@ -202,9 +222,9 @@ pub fn run_figures(series: &Series, which: &FigureSignals, dir: &Path) -> Result
         .fold(0, |b, (k, v)| if v.abs() > x1[b].abs() { k } else { b });
     let tp = t[k_peak];
     let zoom = ((tp - 1.0).max(0.0), (tp + 1.0).min(end));
-    let tracking = |file_stem, title, window| Figure {
+    let tracking = |file_stem, title: &str, window| Figure {
         file_stem,
-        title,
+        title: format!("{title} ({})", which.context),
         y_label: "displacement (mm)",
         scale: 1e3,
         curves: vec![
