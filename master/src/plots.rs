@@ -88,8 +88,8 @@ where
         .configure_mesh()
         .x_desc("time (s)")
         .y_desc(f.y_label)
-        .x_label_formatter(&|v| plain(*v))
-        .y_label_formatter(&|v| plain(*v))
+        .x_label_formatter(&|v| srths_uq::plots::plain(*v))
+        .y_label_formatter(&|v| srths_uq::plots::plain(*v))
         .label_style(("sans-serif", 15))
         .draw()
         .map_err(|e| anyhow!("{e:?}"))?;
@@ -115,21 +115,6 @@ where
     }
     area.present().map_err(|e| anyhow!("{e:?}"))?;
     Ok(())
-}
-
-/// A tick label as a plain number with three significant digits (no exponent: the axes are
-/// in engineering units, mm, kN, m/s^2, s).
-pub fn plain(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return "0".into();
-    }
-    let digits = (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
-    let t = format!("{v:.digits$}");
-    if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    }
 }
 
 fn write_both(dir: &Path, t: &[f64], f: &Figure) -> Result<Vec<PathBuf>> {

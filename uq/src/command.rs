@@ -4,7 +4,7 @@
 //! labels) are arguments, read by the caller from the study file.
 
 use crate::input::{Inputs, Marginal};
-use crate::kde::{Density, kde};
+use crate::kde::{Density, kde, kde_nonnegative};
 use crate::kriging::{Kriging, KrigingOptions};
 use crate::pce::{Pce, PceOptions, SobolIndices};
 use crate::plots::{DensityPanel, Histogram, SobolBars};
@@ -331,7 +331,7 @@ fn fit_qoi(
     let y_kr = kr.predict_mean_many(&samples);
     let chosen_pce = pce_err <= kr_err;
     let chosen = if chosen_pce { &y_pce } else { &y_kr };
-    let density = kde(chosen, args.density_grid, None).map_err(ctx)?;
+    let density = density_of(&res.y[q], chosen, args.density_grid).map_err(ctx)?;
     let density_seconds = t.elapsed().as_secs_f64();
     let sob = pce.sobol();
     let total_indices = if chosen_pce {
@@ -470,6 +470,17 @@ pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String
     Ok(rep)
 }
 
+/// The density of a QoI's surrogate samples: with reflection at 0 when every run of it is
+/// positive (a mean |x|, an RMS: such a QoI cannot be negative, and a plain kernel density
+/// would spill below 0), else the plain Gaussian KDE.
+fn density_of(runs: &[f64], samples: &[f64], grid: usize) -> Result<Density, String> {
+    if runs.iter().all(|&r| r > 0.0) {
+        kde_nonnegative(samples, grid, None)
+    } else {
+        kde(samples, grid, None)
+    }
+}
+
 fn draw_figures(
     args: &SurrogateArgs,
     res: &CampaignResults,
@@ -502,9 +513,10 @@ fn draw_figures(
     let others: Vec<Density> = qois
         .iter()
         .zip(samples)
-        .map(|(q, (yp, yk))| {
+        .zip(&res.y)
+        .map(|((q, (yp, yk)), runs)| {
             let other = if q.chosen == "pce" { yk } else { yp };
-            kde(other, args.density_grid, None)
+            density_of(runs, other, args.density_grid)
         })
         .collect::<Result<_, _>>()?;
     let dpanels: Vec<DensityPanel> = qois

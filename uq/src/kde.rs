@@ -102,9 +102,70 @@ pub fn kde(samples: &[f64], grid_points: usize, bandwidth: Option<f64>) -> Resul
     })
 }
 
+/// The density of a quantity that cannot be negative (a mean |x|, an RMS, a peak): the
+/// Gaussian KDE with reflection at 0 (Schuster 1985), so that no probability spills below 0
+/// and the density near 0 is not halved, on `grid_points` points spanning [0, max + 4h].
+/// Values below 0 (a surrogate's extrapolation) count at their absolute value. The bandwidth
+/// is Silverman's of the samples unless given.
+pub fn kde_nonnegative(
+    samples: &[f64],
+    grid_points: usize,
+    bandwidth: Option<f64>,
+) -> Result<Density, String> {
+    if grid_points < 16 {
+        return Err(format!("kde: grid_points must be >= 16, got {grid_points}"));
+    }
+    let abs: Vec<f64> = samples.iter().map(|v| v.abs()).collect();
+    let h = match bandwidth {
+        Some(h) => h,
+        None if abs.len() >= 2 => silverman_bandwidth(&abs),
+        None => f64::NAN,
+    };
+    // The samples and their mirror images: a grid symmetric about 0, whose middle point is 0.
+    let mirrored: Vec<f64> = abs.iter().flat_map(|&v| [v, -v]).collect();
+    let d = kde(&mirrored, 2 * grid_points - 1, Some(h))?;
+    let mid = grid_points - 1;
+    Ok(Density {
+        x: d.x[mid..].iter().map(|&x| x.max(0.0)).collect(),
+        pdf: d.pdf[mid..].iter().map(|p| 2.0 * p).collect(),
+        bandwidth: d.bandwidth,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reflected_kde_keeps_the_mass_above_zero() {
+        // Exponential(1) samples: density 1 at 0, where a plain KDE gives about 1/2 and spills
+        // a quarter of a bandwidth's worth of mass below 0.
+        let s: Vec<f64> = crate::lhs::latin_hypercube(100_000, 1, 5)
+            .iter()
+            .map(|r| -(1.0 - r[0]).ln())
+            .collect();
+        let d = kde_nonnegative(&s, 1024, None).unwrap();
+        assert_eq!(d.x[0], 0.0);
+        let dx = d.x[1] - d.x[0];
+        // The trapezoid rule: the reflected density has zero slope at 0.
+        let area = (d.pdf.iter().sum::<f64>() - 0.5 * (d.pdf[0] + d.pdf[d.pdf.len() - 1])) * dx;
+        assert!((area - 1.0).abs() < 2e-3, "area {area}");
+        // Reflection leaves a bias of order h at the boundary (the density's slope is -1).
+        assert!(
+            (d.pdf[0] - 1.0).abs() < 3.0 * d.bandwidth,
+            "pdf(0) = {}",
+            d.pdf[0]
+        );
+        let plain = kde(&s, 1024, None).unwrap();
+        let at0 = plain.x.iter().position(|&x| x >= 0.0).unwrap();
+        assert!(
+            plain.pdf[at0] < 0.6,
+            "the plain KDE halves the density at 0"
+        );
+        // Away from 0 it agrees with the exponential density.
+        let k = d.x.iter().position(|&x| x >= 2.0).unwrap();
+        assert!((d.pdf[k] - (-d.x[k]).exp()).abs() < 0.01, "{}", d.pdf[k]);
+    }
 
     #[test]
     fn binned_kde_matches_the_direct_sum() {

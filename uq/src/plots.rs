@@ -11,6 +11,21 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+/// A tick label as a plain number with three significant digits and no exponent ("0.000215",
+/// "7000", "1.25"): figures read at a glance in engineering units.
+pub fn plain(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return "0".into();
+    }
+    let digits = (2 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let t = format!("{v:.digits$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
 /// One histogram panel: values and axis label.
 pub struct Histogram<'a> {
     /// Axis label, with the unit.
@@ -127,7 +142,7 @@ fn draw_histograms<DB: DrawingBackend>(
             .y_desc("runs")
             .x_labels(4)
             .y_labels(5)
-            .x_label_formatter(&|v| format!("{v:.3e}"))
+            .x_label_formatter(&|v| plain(*v))
             .label_style(("sans-serif", 11))
             .draw()
             .map_err(e)?;
@@ -183,8 +198,8 @@ fn draw_densities<DB: DrawingBackend>(
             .x_desc(p.label.as_str())
             .y_desc("probability density")
             .x_labels(5)
-            .x_label_formatter(&|v| format!("{v:.3e}"))
-            .y_label_formatter(&|v| format!("{v:.2e}"))
+            .x_label_formatter(&|v| plain(*v))
+            .y_label_formatter(&|v| plain(*v))
             .label_style(("sans-serif", 12))
             .draw()
             .map_err(e)?;
@@ -339,4 +354,19 @@ pub fn figure_densities(stem: &Path, panels: &[DensityPanel]) -> Result<Vec<Path
 pub fn figure_sobol(stem: &Path, bars: &SobolBars) -> Result<Vec<PathBuf>, String> {
     let width = (150 * bars.inputs.len() as u32).max(900);
     both!(stem, (width, 520), draw_sobol, bars)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plain_tick_labels() {
+        assert_eq!(plain(7000.0), "7000");
+        assert_eq!(plain(0.0002), "0.0002");
+        assert_eq!(plain(0.000215), "0.000215");
+        assert_eq!(plain(1.25), "1.25");
+        assert_eq!(plain(-3.5e-3), "-0.0035");
+        assert_eq!(plain(0.0), "0");
+    }
 }
