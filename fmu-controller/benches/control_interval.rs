@@ -151,7 +151,7 @@ fn main() {
         .collect::<Vec<_>>();
     println!("thread CPU clock read: {}", summary(&mut overhead));
 
-    // Full record (53.76 s) plus the 10 s zero tail of MODEL.md section 4.
+    // Full record (53.76 s) plus the 10 s zero tail of docs/model.md sections 5 to 7.
     let target = elcentro_target(63.76);
     // Warm-up run, then the measured one.
     let _ = run(&target[..40_960], &[ConstrainedSolver::ActiveSet], false);

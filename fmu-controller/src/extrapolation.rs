@@ -1,4 +1,4 @@
-//! Polynomial extrapolation of the reference (MODEL.md Eq. 10): the quartic through the last five
+//! Polynomial extrapolation of the reference (the paper's Eq. 10, docs/model.md section 4.3): the quartic through the last five
 //! samples spaced Td apart, evaluated one Td ahead,
 //!
 //! r_hat = 5 r(t) - 10 r(t - Td) + 10 r(t - 2 Td) - 5 r(t - 3 Td) + r(t - 4 Td).

@@ -1,4 +1,4 @@
-//! The tracking controller of the hybrid model (MODEL.md section 3): polynomial extrapolation of
+//! The tracking controller of the hybrid model (docs/model.md section 4): polynomial extrapolation of
 //! the reference, a steady-state Kalman filter with an output-disturbance state, and a
 //! model-predictive controller solved as a condensed QP (closed-form fast path; when a constraint
 //! is active, a Goldfarb-Idnani active-set method with clarabel as its fallback). Plain Rust,

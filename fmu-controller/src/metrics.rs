@@ -1,4 +1,4 @@
-//! Tracking metrics of the RTHS benchmark (MODEL.md section 5), on the measured actuator
+//! Tracking metrics of the RTHS benchmark (docs/model.md section 7), on the measured actuator
 //! displacement x_m and the target displacement x_t sampled at the same instants.
 //!
 //! - J1, delay: the lag that maximises the cross-correlation of x_t(n) and x_m(n + l) over

@@ -1,4 +1,4 @@
-//! Design parameters of the tracking controller (MODEL.md section 3), in SI units.
+//! Design parameters of the tracking controller (docs/model.md section 4), in SI units.
 
 use fmu_damper::actuator::ActuatorModel;
 use serde::{Deserialize, Serialize};
@@ -10,7 +10,7 @@ pub const CONTROL_INTERVAL: f64 = 1.0 / 1024.0;
 /// millimetres internally (the paper's constraint units).
 ///
 /// Parameters marked *(decision)* are this project's choices where the paper is silent
-/// (MODEL.md section 3); they are overridable.
+/// (docs/model.md section 4); they are overridable.
 ///
 /// Tuning record (closed loop with the paper's actuator, Jacobi timing at 4096 Hz, J2 / J1 for the
 /// first 15 s of El Centro S00E at 40 % and for a 3 mm 3.6 Hz sine over 4 s):
@@ -43,7 +43,7 @@ pub struct ControllerParams {
     pub stroke_limit: f64,
     /// Velocity limit on the predicted actuator velocity |x_m'| (m/s; paper: 0.1).
     pub velocity_limit: f64,
-    /// Extrapolation delay Td of MODEL.md Eq. 10 (s): the reference is extrapolated one Td ahead
+    /// Extrapolation delay Td of the paper's Eq. 10, docs/model.md section 4.3 (s): the reference is extrapolated one Td ahead
     /// from samples Td apart. Must be a positive multiple of the control interval
     /// *(decision: 3 control intervals, the best of 1 to 4 in the tuning record above)*.
     pub extrapolation_delay: f64,
@@ -67,7 +67,7 @@ pub struct ControllerParams {
 }
 
 impl ControllerParams {
-    /// The nominal controller of MODEL.md section 3.
+    /// The nominal controller of docs/model.md section 4.
     pub const NOMINAL: ControllerParams = ControllerParams {
         control_interval: CONTROL_INTERVAL,
         horizon: 10,

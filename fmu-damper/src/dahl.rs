@@ -1,4 +1,4 @@
-//! The viscous + Dahl model of the MR damper (MODEL.md section 2):
+//! The viscous + Dahl model of the MR damper (docs/model.md section 3):
 //!
 //! f = (k_xa + k_xb v) v_d + (k_wa + k_wb v) w,   w' = rho (v_d - |v_d| w),   w(0) = 0,
 //!

@@ -1,5 +1,5 @@
 //! The virtual physical substructure of the hybrid model: a servo-hydraulic actuator in series
-//! with a magnetorheological damper and a noisy load cell (MODEL.md section 2). Plain Rust,
+//! with a magnetorheological damper and a noisy load cell (docs/model.md section 3). Plain Rust,
 //! usable without the FMI layer; SI units throughout.
 //!
 //! - [`actuator`]: G(s) = b0 / (s^2 + a1 s + a0) from command to piston displacement.

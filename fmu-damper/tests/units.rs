@@ -11,7 +11,7 @@ fn close(a: f64, b: f64) -> bool {
 #[test]
 fn si_constants_are_the_papers_cm_values_times_100() {
     let p = DamperParams::NOMINAL;
-    // The paper prints 9.78 Ns/cm, 40.75 Ns/(cm V), 47.95 1/cm; MODEL.md's SI column.
+    // The paper prints 9.78 Ns/cm, 40.75 Ns/(cm V), 47.95 1/cm; the SI column of docs/model.md section 3.1.
     assert!(close(p.k_xa, 978.0), "k_xa = {} Ns/m", p.k_xa);
     assert!(close(p.k_xb, 4075.0), "k_xb = {} Ns/(m V)", p.k_xb);
     assert!(close(p.rho, 4795.0), "rho = {} 1/m", p.rho);

@@ -1,4 +1,4 @@
-//! The frame's mass, stiffness and damping matrices and its modes (MODEL.md section 1).
+//! The frame's mass, stiffness and damping matrices and its modes (docs/model.md section 2).
 //!
 //! The stiffness is assembled from Euler-Bernoulli elements on 12 degrees of freedom (3 floor
 //! translations, then 9 joint rotations, floor by floor and left to right) and condensed

@@ -1,4 +1,4 @@
-//! The numerical substructure: the 3-story, 2-bay steel moment frame (MODEL.md section 1).
+//! The numerical substructure: the 3-story, 2-bay steel moment frame (docs/model.md section 2).
 //!
 //! - [`StructureParams`]: geometry, mass, damping ratio and section constants (SI units).
 //! - [`FrameMatrices`]: the condensed M, K, classical modal C and the modes.

@@ -1,10 +1,10 @@
-//! The parameters of the 3-story, 2-bay steel moment frame (MODEL.md section 1).
+//! The parameters of the 3-story, 2-bay steel moment frame (docs/model.md section 2).
 
 use serde::{Deserialize, Serialize};
 
 /// Geometry, mass, damping and section constants of the frame, in SI units.
 ///
-/// The stochastic campaign varies `l_b`, `l_c`, `m` and `zeta` (MODEL.md section 6); `e`, `i_c`
+/// The stochastic campaign varies `l_b`, `l_c`, `m` and `zeta` (docs/model.md section 8); `e`, `i_c`
 /// and `i_b` are the benchmark's fixed steel constants.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StructureParams {

@@ -1,6 +1,6 @@
 //! Time integration of the frame under ground acceleration and the damper force.
 //!
-//! Equation of motion (MODEL.md section 1, the paper's Eq. 4 sign), in floor displacements x
+//! Equation of motion (docs/model.md section 2, the paper's Eq. 4 sign), in floor displacements x
 //! relative to the ground:
 //!
 //! M x'' + C x' + K x = -M 1 a_g - e1 f,

@@ -153,7 +153,7 @@ fn rk4_matches_exact_solution_with_fourth_order_convergence() {
 
 #[test]
 fn rk4_is_accurate_at_the_stiffest_campaign_corner() {
-    // The campaign's lognormals (CV 20 %, MODEL.md section 6) at their 3-sigma low quantile,
+    // The campaign's lognormals (CV 20 %, docs/model.md section 8) at their 3-sigma low quantile,
     // mean x exp(-sigma_ln^2 / 2 - 3 sigma_ln) = 0.541 mean: short columns and beams, light
     // floors, low damping give the highest frequencies RK4 sees at the simulation rate.
     let low = 0.541;

@@ -1,5 +1,5 @@
 //! The frame matrices at nominal parameters against the paper and the 12x12 sanity checks
-//! (MODEL.md section 1).
+//! (docs/model.md section 2).
 
 use fmu_structure::frame::{FULL_DOFS, full_stiffness, rotation_dof, translation_dof};
 use fmu_structure::{FrameMatrices, StructureParams};

@@ -1,4 +1,4 @@
-//! The Jacobi fixed-step co-simulation (MODEL.md section 4): at each communication point t_k the
+//! The Jacobi fixed-step co-simulation (docs/model.md sections 5 to 7): at each communication point t_k the
 //! master reads every unit's outputs, sets every unit's inputs from them according to the wiring
 //! connections, then steps every unit from t_k to t_k + h. Generic over [`Substructure`].
 

@@ -1,5 +1,5 @@
 //! The excitation of a hybrid run: a record scaled by an intensity, extended by a zero tail and
-//! interpolated linearly to the simulation rate (MODEL.md section 4).
+//! interpolated linearly to the simulation rate (docs/model.md sections 5 to 7).
 
 use crate::record::Record;
 use anyhow::{Result, bail};

@@ -1,4 +1,4 @@
-//! The paper's run figures (MODEL.md section 8) from a recorded series, as PNG and SVG:
+//! The paper's run figures (docs/paper-comparison.md) from a recorded series, as PNG and SVG:
 //! Fig. 4 ground motion, Fig. 5 damper force, Fig. 7 tracking (target x1 vs measured x_m).
 
 use crate::coupling::Series;

@@ -1,6 +1,6 @@
 //! Quantities of interest of one hybrid run, from its recorded series, as the study defines
 //! them: mean |s|, peak |s| and RMS of a signal, and the tracking metrics J1 to J3 of a
-//! (target, measured) pair (MODEL.md sections 4 and 5), over the whole run or the record only.
+//! (target, measured) pair (docs/model.md section 7), over the whole run or the record only.
 
 use crate::coupling::Series;
 use crate::study::{QoiSpec, Stat, Window};

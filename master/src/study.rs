@@ -21,7 +21,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
-/// The paper's study (MODEL.md sections 4 to 7), built into the binary: the default.
+/// The paper's study (docs/model.md), built into the binary: the default.
 pub const DEFAULT_STUDY_TEXT: &str = include_str!("../../studies/paper.toml");
 /// Name under which the built-in study is reported.
 pub const DEFAULT_STUDY_NAME: &str = "studies/paper.toml (built in)";
@@ -378,7 +378,7 @@ pub enum Stat {
     /// Root mean square of s over the window (unit of s).
     Rms,
     /// J1: delay of the measured behind the target signal maximising their cross-correlation
-    /// (s), MODEL.md section 5.
+    /// (s), docs/model.md section 7.
     J1,
     /// J2: normalised RMS error 100 std(m - t) / std(t) (%).
     J2,

@@ -138,7 +138,7 @@ fn every_shipped_study_checks_and_runs() {
     }
 }
 
-/// The actuator of MODEL.md section 2, G(s) = B0 / (s^2 + A1 s + A0), from command to piston
+/// The actuator of docs/model.md section 3, G(s) = B0 / (s^2 + A1 s + A0), from command to piston
 /// displacement: the paper's numbers, not read from the FMU (this is what it must implement).
 const B0: f64 = 3060.0;
 const A1: f64 = 267.0;

@@ -16,7 +16,7 @@ import numpy as np
 ELCENTRO = Path(__file__).resolve().parents[3] / "shared" / "data" / "elcentro_1940_s00e.txt"
 #: Sampling interval of the El Centro record (s).
 ELCENTRO_DT = 0.02
-#: Intensity the benchmark applies to the record (MODEL.md section 4).
+#: Intensity the benchmark applies to the record (docs/model.md sections 5 to 7).
 INTENSITY = 0.4
 
 

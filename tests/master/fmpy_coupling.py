@@ -1,6 +1,6 @@
 """The srths hybrid loop driven from Python by fmpy (fmpy.fmi2.FMU2Slave): the units, wiring and
 recorded signals of a study file (studies/README.md) and the same Jacobi scheme as the Rust master
-(MODEL.md section 4): at t_k read every output, set every input, then step every FMU from t_k to
+(docs/model.md sections 5 to 7): at t_k read every output, set every input, then step every FMU from t_k to
 t_k + h.
 
 As a script it times the loop for the benchmark (`srths` master/benches/hybrid.rs):

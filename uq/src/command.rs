@@ -1,5 +1,5 @@
 //! `srths surrogate`: from a campaign's results file to validation errors, moments, Sobol'
-//! indices, densities and the paper's Figures 8 to 10 (MODEL.md sections 7 and 8), for any
+//! indices, densities and the paper's Figures 8 to 10 (docs/paper-comparison.md), for any
 //! campaign: the inputs (names, distributions, units, labels) and the QoIs (columns, units,
 //! labels) are arguments, read by the caller from the study file.
 
@@ -35,7 +35,7 @@ pub struct SurrogateArgs {
     /// Seed of the train/validation split, the Kriging optimiser, the density samples and the
     /// Monte Carlo Sobol' estimation (each derived from it by a fixed offset).
     pub seed: u64,
-    /// Fraction of the ok runs used for training (MODEL.md: 0.8).
+    /// Fraction of the ok runs used for training (the paper: 0.8).
     pub train_fraction: f64,
     /// Surrogate samples per QoI for the densities (1,000,000).
     pub density_samples: usize,
@@ -52,7 +52,7 @@ pub struct SurrogateArgs {
 }
 
 impl SurrogateArgs {
-    /// Defaults of MODEL.md section 7 for a results file, an output directory and the
+    /// Defaults of docs/paper-comparison.md for a results file, an output directory and the
     /// campaign's inputs and QoIs (no reference indices).
     pub fn new(results: PathBuf, out_dir: PathBuf, inputs: Inputs, qois: Vec<QoiSpec>) -> Self {
         SurrogateArgs {

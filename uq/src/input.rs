@@ -1,4 +1,4 @@
-//! Marginal input distributions of a campaign (MODEL.md section 6): lognormal from mean and
+//! Marginal input distributions of a campaign (docs/model.md section 8): lognormal from mean and
 //! standard deviation, normal, uniform and truncated normal, with PDF, CDF, inverse CDF and the
 //! exact isoprobabilistic map to the standard variable of each family's orthonormal polynomials
 //! (standard normal for lognormal, normal and truncated normal inputs, uniform on [-1, 1] for

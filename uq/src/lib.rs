@@ -1,4 +1,4 @@
-//! Uncertainty quantification for srths campaigns (MODEL.md sections 6 and 7): input
+//! Uncertainty quantification for srths campaigns (docs/model.md section 8 and docs/paper-comparison.md): input
 //! distributions and Latin Hypercube designs, sparse polynomial chaos by least-angle regression,
 //! universal Kriging, Sobol' indices, kernel densities and the `srths surrogate` command.
 //! Nothing here is specific to one campaign: the inputs and QoIs are arguments (the paper's

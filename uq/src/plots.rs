@@ -1,4 +1,4 @@
-//! The paper's Figures 8, 9 and 10 (MODEL.md section 8) as PNG and SVG: histograms of the
+//! The paper's Figures 8, 9 and 10 (docs/paper-comparison.md) as PNG and SVG: histograms of the
 //! inputs and QoIs over the runs; kernel densities of the QoIs from surrogate samples against
 //! the runs; total Sobol' indices per QoI.
 //!

@@ -37,7 +37,7 @@ pub struct FixtureQoi {
     pub label: &'static str,
 }
 
-/// The paper's Table 1 (MODEL.md section 6) in SI units and CSV order: L_b, L_c (m), M (kg),
+/// The paper's Table 1 (docs/model.md section 8) in SI units and CSV order: L_b, L_c (m), M (kg),
 /// Z (-), K_xa (Ns/m; 9.78 Ns/cm in the paper), K_wa (N), all lognormal with CV 20 %.
 /// Fixture for tests and benches; the product reads the study file.
 pub const PAPER_TABLE1: [FixtureInput; 6] = [
@@ -85,7 +85,7 @@ pub const PAPER_TABLE1: [FixtureInput; 6] = [
     },
 ];
 
-/// The paper's two QoIs (MODEL.md section 4): mean over time of |x1(t)| (m) and of |f(t)| (N).
+/// The paper's two QoIs (docs/model.md sections 5 to 7): mean over time of |x1(t)| (m) and of |f(t)| (N).
 /// Fixture for tests and benches; the product reads the study file.
 pub const PAPER_QOIS: [FixtureQoi; 2] = [
     FixtureQoi {
@@ -131,7 +131,7 @@ pub fn paper_qois() -> Vec<QoiSpec> {
         .collect()
 }
 
-/// The paper's total indices, both QoIs alike (MODEL.md section 7): L_c 85.13 %, M 13.76 %,
+/// The paper's total indices, both QoIs alike (docs/paper-comparison.md): L_c 85.13 %, M 13.76 %,
 /// as (label, [(input, total index)]) for [`crate::SurrogateArgs::reference_totals`].
 pub fn paper_reference_totals() -> (String, Vec<(String, f64)>) {
     (

@@ -1,4 +1,4 @@
-//! Validation of surrogates: the seeded 80/20 split of MODEL.md section 7 and the relative
+//! Validation of surrogates: the seeded 80/20 split of docs/paper-comparison.md and the relative
 //! generalisation error sum (y - y_hat)^2 / sum (y - mean y)^2.
 
 use rand::SeedableRng;

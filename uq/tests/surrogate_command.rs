@@ -31,7 +31,7 @@ fn synthetic_campaign_to_report_and_figures() {
         (200, 160, 40)
     );
     for q in &rep.qois {
-        // MODEL.md section 7: both surrogates below 4 % on the held-out runs
+        // docs/paper-comparison.md: both surrogates below 4 % on the held-out runs
         assert!(
             q.pce.validation_error < 0.04 && q.kriging.validation_error < 0.04,
             "{}",

@@ -1,4 +1,4 @@
-//! Stochastic campaigns (MODEL.md section 6): one hybrid run per design row, in parallel over
+//! Stochastic campaigns (docs/model.md section 8): one hybrid run per design row, in parallel over
 //! worker threads (each with its own units), each result appended to the results CSV as it
 //! finishes; resumable after a kill; the settings recorded in a JSON file beside it.
 
