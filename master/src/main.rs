@@ -576,6 +576,7 @@ fn surrogate(a: &SurrogateCli) -> Result<()> {
         figures: !a.no_figures,
         print: !a.quiet,
         reference_totals: setup.reference,
+        caption: setup.caption,
         ..srths_uq::SurrogateArgs::new(a.results.clone(), a.out.clone(), setup.inputs, setup.qois)
     };
     srths_uq::surrogate_command(&args).map_err(|e| anyhow::anyhow!(e))?;

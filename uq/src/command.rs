@@ -32,6 +32,9 @@ pub struct SurrogateArgs {
     /// e.g. ("paper (both QoIs)", [("L_c", 0.8513), ("M", 0.1376)]); printed in the summary
     /// and carried by the report. None: no comparison.
     pub reference_totals: Option<(String, Vec<(String, f64)>)>,
+    /// A line across the top of every figure: the study, the record and its intensity (may be
+    /// empty).
+    pub caption: String,
     /// Seed of the train/validation split, the Kriging optimiser, the density samples and the
     /// Monte Carlo Sobol' estimation (each derived from it by a fixed offset).
     pub seed: u64,
@@ -61,6 +64,7 @@ impl SurrogateArgs {
             inputs,
             qois,
             reference_totals: None,
+            caption: String::new(),
             seed: 2024,
             train_fraction: 0.8,
             density_samples: 1_000_000,
@@ -507,6 +511,7 @@ fn draw_figures(
     }));
     files.extend(crate::plots::figure_histograms(
         &args.out_dir.join("fig8_histograms"),
+        &args.caption,
         &panels,
     )?);
 
@@ -549,6 +554,7 @@ fn draw_figures(
         .collect();
     files.extend(crate::plots::figure_densities(
         &args.out_dir.join("fig9_densities"),
+        &args.caption,
         &dpanels,
     )?);
 
@@ -568,6 +574,7 @@ fn draw_figures(
     };
     files.extend(crate::plots::figure_sobol(
         &args.out_dir.join("fig10_sobol_total"),
+        &args.caption,
         &bars,
     )?);
     Ok(files)

@@ -313,20 +313,33 @@ fn draw_sobol<DB: DrawingBackend>(
 }
 
 macro_rules! both {
-    ($stem:expr, $size:expr, $draw:ident, $data:expr) => {{
+    ($stem:expr, $size:expr, $caption:expr, $draw:ident, $data:expr) => {{
         ensure_font()?;
         let png = $stem.with_extension("png");
         let svg = $stem.with_extension("svg");
         {
             let root = BitMapBackend::new(&png, $size).into_drawing_area();
-            $draw(&root, $data)?;
+            $draw(&captioned(&root, $caption)?, $data)?;
         }
         {
             let root = SVGBackend::new(&svg, $size).into_drawing_area();
-            $draw(&root, $data)?;
+            $draw(&captioned(&root, $caption)?, $data)?;
         }
         Ok(vec![png, svg])
     }};
+}
+
+/// The area below a caption line (the study, the record and its intensity) across the top of
+/// a figure; the whole area when the caption is empty.
+fn captioned<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    caption: &str,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    root.fill(&WHITE).map_err(e)?;
+    if caption.is_empty() {
+        return Ok(root.clone());
+    }
+    root.titled(caption, ("sans-serif", 12)).map_err(e)
 }
 
 /// Panels per row of Fig. 8.
@@ -336,24 +349,35 @@ const DENSITY_COLUMNS: usize = 3;
 
 /// Fig. 8: histograms of the inputs and QoIs, four panels a row (1400 px wide, 325 px a row,
 /// at least two rows); writes `<stem>.png` and `<stem>.svg`.
-pub fn figure_histograms(stem: &Path, panels: &[Histogram]) -> Result<Vec<PathBuf>, String> {
+/// `caption` (may be empty) goes across the top.
+pub fn figure_histograms(
+    stem: &Path,
+    caption: &str,
+    panels: &[Histogram],
+) -> Result<Vec<PathBuf>, String> {
     let rows = panels.len().div_ceil(HISTOGRAM_COLUMNS).max(2) as u32;
-    both!(stem, (1400, 325 * rows), draw_histograms, panels)
+    both!(stem, (1400, 325 * rows), caption, draw_histograms, panels)
 }
 
 /// Fig. 9: densities of the QoIs from surrogate samples against the runs, up to three panels
 /// a row (650 px a panel, at least 1300 px wide; 520 px a row).
-pub fn figure_densities(stem: &Path, panels: &[DensityPanel]) -> Result<Vec<PathBuf>, String> {
+/// `caption` (may be empty) goes across the top.
+pub fn figure_densities(
+    stem: &Path,
+    caption: &str,
+    panels: &[DensityPanel],
+) -> Result<Vec<PathBuf>, String> {
     let cols = panels.len().clamp(1, DENSITY_COLUMNS);
     let rows = panels.len().div_ceil(cols).max(1);
     let size = (650 * cols.max(2) as u32, 520 * rows as u32);
-    both!(stem, size, draw_densities, panels)
+    both!(stem, size, caption, draw_densities, panels)
 }
 
 /// Fig. 10: total Sobol' indices per QoI (900 px wide up to six inputs, 150 px an input above).
-pub fn figure_sobol(stem: &Path, bars: &SobolBars) -> Result<Vec<PathBuf>, String> {
+/// `caption` (may be empty) goes across the top.
+pub fn figure_sobol(stem: &Path, caption: &str, bars: &SobolBars) -> Result<Vec<PathBuf>, String> {
     let width = (150 * bars.inputs.len() as u32).max(900);
-    both!(stem, (width, 520), draw_sobol, bars)
+    both!(stem, (width, 520), caption, draw_sobol, bars)
 }
 
 #[cfg(test)]

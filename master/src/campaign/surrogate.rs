@@ -21,6 +21,8 @@ pub struct SurrogateSetup {
     pub train_fraction: f64,
     /// Published total indices to print beside the surrogate's.
     pub reference: Option<(String, Vec<(String, f64)>)>,
+    /// The figures' caption: the study, the record and its intensity.
+    pub caption: String,
 }
 
 fn from_settings(
@@ -64,6 +66,13 @@ fn from_settings(
             .reference
             .as_ref()
             .map(|r| (r.label.clone(), r.total.clone())),
+        caption: format!(
+            "{}; {} x {}; {} runs",
+            settings.title,
+            settings.record["name"].as_str().unwrap_or("record"),
+            settings.excitation.intensity,
+            settings.samples
+        ),
     })
 }
 
