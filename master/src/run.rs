@@ -4,7 +4,6 @@
 use crate::backend::Backend;
 use crate::coupling::Series;
 use crate::excitation::Excitation;
-use crate::hybrid::run_hybrid;
 use crate::record::Record;
 use crate::study::{ExcitationSpec, RecordSource, Signal};
 use crate::system::System;
@@ -51,16 +50,35 @@ pub fn nominal_run(
     signals: &[Signal],
 ) -> Result<RunOutput> {
     let excitation = Excitation::new(record, &system.excitation_for(None))?;
+    run_with(
+        system,
+        backend,
+        &excitation,
+        signals,
+        &mut crate::coupling::Untimed,
+    )
+}
+
+/// One run over `excitation` with its loop told to `timer`: units built, coupled, stepped, and
+/// the QoIs of the series.
+fn run_with<T: crate::coupling::StepTimer>(
+    system: &System,
+    backend: &dyn Backend,
+    excitation: &Excitation,
+    signals: &[Signal],
+    timer: &mut T,
+) -> Result<RunOutput> {
     let accel = Arc::new(excitation.accel.clone());
     let mut factory = backend.factory()?;
     let start = Instant::now();
-    let series = run_hybrid(
+    let series = crate::hybrid::run_hybrid_timed(
         factory.as_mut(),
         &system.parameters,
         &accel,
         excitation.step,
         &system.study.connections,
         signals,
+        timer,
     )?;
     let wall_time_s = start.elapsed().as_secs_f64();
     let qois = crate::qoi::evaluate(
@@ -92,10 +110,8 @@ pub fn realtime_run(
 )> {
     use crate::realtime::{Pacer, RealtimeReport, setup};
     let excitation = Excitation::new(record, &system.excitation_for(None))?;
-    let accel = Arc::new(excitation.accel.clone());
     let mut names = system.units.clone();
     names.push(crate::study::EXCITATION.to_string());
-    let mut factory = backend.factory()?;
     let done = setup(options);
     let mut pacer = Pacer::new(
         excitation.n_steps(),
@@ -103,34 +119,16 @@ pub fn realtime_run(
         names.len(),
         options.on_miss,
     );
-    let start = Instant::now();
-    let series = crate::hybrid::run_hybrid_timed(
-        factory.as_mut(),
-        &system.parameters,
-        &accel,
+    let out = run_with(system, backend, &excitation, signals, &mut pacer)?;
+    let report = RealtimeReport::new(
+        &pacer,
+        &names,
         excitation.step,
-        &system.study.connections,
-        signals,
-        &mut pacer,
+        options,
+        done,
+        out.wall_time_s,
     )?;
-    let wall_time_s = start.elapsed().as_secs_f64();
-    let report = RealtimeReport::new(&pacer, &names, excitation.step, options, done, wall_time_s)?;
-    let qois = crate::qoi::evaluate(
-        &system.study.qois,
-        &series,
-        excitation.step,
-        excitation.record_samples(),
-    )?;
-    Ok((
-        RunOutput {
-            series,
-            qois,
-            wall_time_s,
-            simulated_s: excitation.duration(),
-        },
-        report,
-        pacer,
-    ))
+    Ok((out, report, pacer))
 }
 
 /// Writes the series as CSV: `t_s` then one column per signal, values in shortest round-trip
