@@ -12,24 +12,26 @@ from pathlib import Path
 
 import numpy as np
 
-#: The test record, in the project's shared data beside the repository (never copied into it).
-ELCENTRO = Path(__file__).resolve().parents[3] / "shared" / "data" / "elcentro_1940_s00e.txt"
+#: The record the product ships and runs by default: El Centro 1940 N-S (quakeio, BSD), in g.
+ELCENTRO = Path(__file__).resolve().parents[2] / "master" / "data" / "elcentro_1940_ns.txt"
 #: Sampling interval of the El Centro record (s).
 ELCENTRO_DT = 0.02
+#: Standard gravity (m/s^2): the record is in g.
+G = 9.80665
 #: Intensity the benchmark applies to the record (docs/model.md sections 5 to 7).
 INTENSITY = 0.4
 
 
 def elcentro_ground_acceleration(times: np.ndarray) -> np.ndarray:
-    """El Centro 1940 S00E (column 2, m/s^2, dt 0.02 s) at 40 %, linearly interpolated at
+    """El Centro 1940 N-S (column 2, g, dt 0.02 s) in m/s^2 at 40 %, linearly interpolated at
     `times` (s); zero after the end of the record."""
     if not ELCENTRO.is_file():
         raise FileNotFoundError(f"the El Centro record {ELCENTRO} is missing")
     record = np.loadtxt(ELCENTRO, comments="#", usecols=1)
-    if record.size != 2688:
-        raise ValueError(f"{ELCENTRO}: expected 2688 samples, got {record.size}")
+    if record.size != 3995:
+        raise ValueError(f"{ELCENTRO}: expected 3995 samples, got {record.size}")
     t_record = ELCENTRO_DT * np.arange(record.size)
-    return INTENSITY * np.interp(times, t_record, record, right=0.0)
+    return INTENSITY * G * np.interp(times, t_record, record, right=0.0)
 
 
 def structure_inputs(times: np.ndarray) -> dict[str, np.ndarray]:
