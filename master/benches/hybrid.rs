@@ -60,7 +60,7 @@ fn best_run(s: &Session, e: &Excitation) -> (f64, f64) {
                 &s.system.parameters,
                 &accel,
                 e.step,
-                &s.system.study.connections,
+                &s.system.study,
                 &probes,
             )
             .expect("nominal run");

@@ -3,9 +3,11 @@
 //! assumes a value reference, and nothing here knows which models the FMUs hold.
 
 use crate::backend::{Backend, UnitFactory};
-use crate::importer::{Causality, Fmu, Instance, ModelDescription, VariableType};
+use crate::importer::{Fmu, Instance, ModelDescription};
 use crate::study::UnitSpec;
-use crate::substructure::{Substructure, VarHandle};
+use crate::substructure::{
+    Direction, Substructure, ValueType, VarHandle, resolve_real, resolve_variable,
+};
 use crate::system::{Assignment, TypedValue};
 use anyhow::{Context, Result, bail};
 use sha2::{Digest, Sha256};
@@ -30,39 +32,28 @@ struct FmuUnit {
     instance: Instance,
 }
 
-fn real_ref(fmu: &Fmu, unit: &str, var: &str, causality: &[Causality]) -> Result<u32> {
-    let v = fmu.variable(var).with_context(|| format!("unit {unit}"))?;
-    if !matches!(v.variable_type, VariableType::Real { .. }) {
-        bail!("unit {unit}: variable {var:?} is not Real");
-    }
-    if !causality.contains(&v.causality) {
-        bail!(
-            "unit {unit}: variable {var:?} has causality {:?}, expected one of {causality:?}",
-            v.causality
-        );
-    }
-    Ok(v.value_reference)
-}
-
 impl Substructure for FmuUnit {
     fn name(&self) -> &str {
         &self.name
     }
     fn input(&self, var: &str) -> Result<VarHandle> {
-        Ok(VarHandle(real_ref(
-            &self.fmu,
+        resolve_real(
+            self.fmu.model_description(),
             &self.name,
             var,
-            &[Causality::Input],
-        )?))
+            Direction::Input,
+        )
     }
     fn output(&self, var: &str) -> Result<VarHandle> {
-        Ok(VarHandle(real_ref(
-            &self.fmu,
+        resolve_real(
+            self.fmu.model_description(),
             &self.name,
             var,
-            &[Causality::Output, Causality::CalculatedParameter],
-        )?))
+            Direction::Output,
+        )
+    }
+    fn variable(&self, var: &str, dir: Direction) -> Result<(VarHandle, ValueType)> {
+        resolve_variable(self.fmu.model_description(), &self.name, var, dir)
     }
     fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
         Ok(self
@@ -73,6 +64,26 @@ impl Substructure for FmuUnit {
         Ok(self
             .instance
             .get_real(VarHandle::as_u32s(handles), values)?)
+    }
+    fn set_integers(&mut self, handles: &[VarHandle], values: &[i32]) -> Result<()> {
+        Ok(self
+            .instance
+            .set_integer(VarHandle::as_u32s(handles), values)?)
+    }
+    fn get_integers(&mut self, handles: &[VarHandle], values: &mut [i32]) -> Result<()> {
+        Ok(self
+            .instance
+            .get_integer(VarHandle::as_u32s(handles), values)?)
+    }
+    fn set_booleans(&mut self, handles: &[VarHandle], values: &[bool]) -> Result<()> {
+        Ok(self
+            .instance
+            .set_boolean(VarHandle::as_u32s(handles), values)?)
+    }
+    fn get_booleans(&mut self, handles: &[VarHandle], values: &mut [bool]) -> Result<()> {
+        Ok(self
+            .instance
+            .get_boolean(VarHandle::as_u32s(handles), values)?)
     }
     fn step(&mut self, t: f64, h: f64) -> Result<()> {
         Ok(self.instance.do_step(t, h)?)

@@ -252,7 +252,9 @@ mod tests {
     #[test]
     fn figures_are_written_as_png_and_svg() {
         let n = 20_000;
-        let time: Vec<f64> = (0..n).map(|k| k as f64 * srths_numerics::SIM_STEP).collect();
+        let time: Vec<f64> = (0..n)
+            .map(|k| k as f64 * srths_numerics::SIM_STEP)
+            .collect();
         let wave = |phase: f64| -> Vec<f64> {
             time.iter()
                 .map(|t| 1e-3 * (2.0 * std::f64::consts::PI * 3.6 * t + phase).sin())

@@ -76,7 +76,7 @@ fn run_with<T: crate::coupling::StepTimer>(
         &system.parameters,
         &accel,
         excitation.step,
-        &system.study.connections,
+        &system.study,
         signals,
         timer,
     )?;

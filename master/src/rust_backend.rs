@@ -7,9 +7,11 @@
 
 use crate::backend::{Backend, UnitFactory};
 use crate::fmu_backend::Grouped;
-use crate::importer::{Causality, ModelDescription, VariableType};
+use crate::importer::ModelDescription;
 use crate::study::UnitSpec;
-use crate::substructure::{Substructure, VarHandle};
+use crate::substructure::{
+    Direction, Substructure, ValueType, VarHandle, resolve_real, resolve_variable,
+};
 use crate::system::Assignment;
 use anyhow::{Result, anyhow, bail};
 use srths_fmi::{FmiError, Instance, Model};
@@ -97,22 +99,6 @@ impl<M: Model> InProcessUnit<M> {
             Err(e) => Err(u.err(e)),
         }
     }
-
-    fn real(&self, var: &str, causality: &[Causality]) -> Result<VarHandle> {
-        let v = self
-            .md
-            .variable(var)
-            .map_err(|e| anyhow!("unit {}: {e}", self.name))?;
-        if !matches!(v.variable_type, VariableType::Real { .. })
-            || !causality.contains(&v.causality)
-        {
-            bail!(
-                "unit {}: variable {var:?} is not a Real of causality {causality:?}",
-                self.name
-            );
-        }
-        Ok(VarHandle(v.value_reference))
-    }
 }
 
 impl<M: Model> Substructure for InProcessUnit<M> {
@@ -120,10 +106,13 @@ impl<M: Model> Substructure for InProcessUnit<M> {
         &self.name
     }
     fn input(&self, var: &str) -> Result<VarHandle> {
-        self.real(var, &[Causality::Input])
+        resolve_real(&self.md, &self.name, var, Direction::Input)
     }
     fn output(&self, var: &str) -> Result<VarHandle> {
-        self.real(var, &[Causality::Output, Causality::CalculatedParameter])
+        resolve_real(&self.md, &self.name, var, Direction::Output)
+    }
+    fn variable(&self, var: &str, dir: Direction) -> Result<(VarHandle, ValueType)> {
+        resolve_variable(&self.md, &self.name, var, dir)
     }
     fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()> {
         match self.instance.set_real(VarHandle::as_u32s(handles), values) {
@@ -136,6 +125,30 @@ impl<M: Model> Substructure for InProcessUnit<M> {
             Ok(()) => Ok(()),
             Err(e) => Err(self.err(e)),
         }
+    }
+    fn set_integers(&mut self, handles: &[VarHandle], values: &[i32]) -> Result<()> {
+        let r = self
+            .instance
+            .set_integer(VarHandle::as_u32s(handles), values);
+        r.map_err(|e| self.err(e))
+    }
+    fn get_integers(&mut self, handles: &[VarHandle], values: &mut [i32]) -> Result<()> {
+        let r = self
+            .instance
+            .get_integer(VarHandle::as_u32s(handles), values);
+        r.map_err(|e| self.err(e))
+    }
+    fn set_booleans(&mut self, handles: &[VarHandle], values: &[bool]) -> Result<()> {
+        let r = self
+            .instance
+            .set_boolean(VarHandle::as_u32s(handles), values);
+        r.map_err(|e| self.err(e))
+    }
+    fn get_booleans(&mut self, handles: &[VarHandle], values: &mut [bool]) -> Result<()> {
+        let r = self
+            .instance
+            .get_boolean(VarHandle::as_u32s(handles), values);
+        r.map_err(|e| self.err(e))
     }
     fn step(&mut self, t: f64, h: f64) -> Result<()> {
         match self.instance.do_step(t, h) {

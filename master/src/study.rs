@@ -73,6 +73,17 @@ struct RawSystem {
     units: Vec<RawUnit>,
     #[serde(default)]
     connections: Vec<Spanned<String>>,
+    #[serde(default)]
+    overrides: Vec<RawOverride>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOverride {
+    input: Spanned<String>,
+    value: Spanned<f64>,
+    from: Spanned<f64>,
+    until: Spanned<f64>,
 }
 
 #[derive(Deserialize)]
@@ -82,6 +93,7 @@ struct RawUnit {
     fmu: Spanned<String>,
     #[serde(default)]
     parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    decimation: Option<Spanned<u32>>,
 }
 
 #[derive(Deserialize)]
@@ -315,8 +327,42 @@ pub struct UnitSpec {
     /// Parameter values set before initialisation, in file order, `--set` values last (a later
     /// value of the same parameter replaces an earlier one).
     pub parameters: Vec<Parameter>,
+    /// The unit is stepped every `decimation` communication steps, with steps of
+    /// `decimation * step` (1: every step).
+    pub decimation: u32,
     /// Where the unit was written.
     pub at: Loc,
+}
+
+/// A scheduled override (`[[system.overrides]]`): a connected Real input held at `value` at
+/// every communication point t_k with `from <= t_k < until`, in place of what its connection
+/// carries (a sensor fault, a cut cable).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OverrideSpec {
+    /// The input.
+    pub input: Port,
+    /// The value it is held at (the input's unit).
+    pub value: f64,
+    /// Start of the window (s).
+    pub from: f64,
+    /// End of the window (s, excluded).
+    pub until: f64,
+    /// Where it was written.
+    pub at: Loc,
+}
+
+impl OverrideSpec {
+    /// The override in ticks of the communication step `step` (s): the first tick at or
+    /// after `from` up to the first at or after `until`.
+    pub fn scheduled(&self, step: f64) -> crate::coupling::ScheduledOverride {
+        let tick = |t: f64| (t / step).ceil() as crate::coupling::Tick;
+        crate::coupling::ScheduledOverride {
+            input: self.input.clone(),
+            value: self.value,
+            from: tick(self.from),
+            until: tick(self.until),
+        }
+    }
 }
 
 /// Where the ground motion comes from.
@@ -512,6 +558,8 @@ pub struct Study {
     pub connections: Vec<Connection>,
     /// Where each connection was written.
     pub connection_locs: Vec<Loc>,
+    /// Scheduled overrides of connected inputs.
+    pub overrides: Vec<OverrideSpec>,
     /// The excitation.
     pub excitation: ExcitationSpec,
     /// The recorded signals of `srths run`.
@@ -812,10 +860,20 @@ impl Study {
                     at: pat,
                 });
             }
+            let decimation = match &u.decimation {
+                None => 1,
+                Some(d) if *d.get_ref() >= 1 => *d.get_ref(),
+                Some(d) => {
+                    return Err(loc
+                        .at(d, &format!("{key}.decimation"))
+                        .error("the decimation is a whole number of steps, at least 1"));
+                }
+            };
             units.push(UnitSpec {
                 name: n.clone(),
                 fmu: path_of(u.fmu.get_ref()),
                 parameters,
+                decimation,
                 at,
             });
         }
@@ -845,6 +903,43 @@ impl Study {
             known_unit(&at, &to)?;
             connections.push(Connection { from, to });
             connection_locs.push(at);
+        }
+        let mut overrides = Vec::new();
+        for (i, o) in raw.system.overrides.iter().enumerate() {
+            let key = format!("system.overrides[{i}]");
+            let at = loc.at(&o.input, &format!("{key}.input"));
+            let input = parse_port(&at, o.input.get_ref())?;
+            known_unit(&at, &input)?;
+            if !connections.iter().any(|c| c.to == input) {
+                return Err(at.error(format!(
+                    "{input} is not fed by a connection, so there is nothing to override"
+                )));
+            }
+            let value = *o.value.get_ref();
+            if !value.is_finite() {
+                return Err(loc
+                    .at(&o.value, &format!("{key}.value"))
+                    .error("the value must be finite"));
+            }
+            let from = non_negative(
+                &loc.at(&o.from, &format!("{key}.from")),
+                "from (s)",
+                *o.from.get_ref(),
+            )?;
+            let until_at = loc.at(&o.until, &format!("{key}.until"));
+            let until = *o.until.get_ref();
+            if !until.is_finite() || until <= from {
+                return Err(until_at.error(format!(
+                    "until ({until} s) must be finite and after from ({from} s)"
+                )));
+            }
+            overrides.push(OverrideSpec {
+                input,
+                value,
+                from,
+                until,
+                at,
+            });
         }
 
         // The excitation.
@@ -1238,6 +1333,7 @@ impl Study {
             units,
             connections,
             connection_locs,
+            overrides,
             excitation,
             signals,
             qois,

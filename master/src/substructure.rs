@@ -1,11 +1,60 @@
-//! The interface the coupling engine drives: a unit with named real inputs and outputs that
-//! advances by fixed communication steps. Back ends: FMU instances ([`crate::fmu_backend`]),
-//! the models in-process ([`crate::rust_backend`]) and the ground-motion source
-//! ([`GroundMotionUnit`]).
+//! The interface the coupling engine drives: a unit with named inputs and outputs (Real,
+//! Integer or Boolean) that advances by communication steps. Back ends: FMU instances
+//! ([`crate::fmu_backend`]), the models in-process ([`crate::rust_backend`]) and the
+//! ground-motion source ([`GroundMotionUnit`]).
 
+use crate::importer::{Causality, ModelDescription, VariableType};
 use crate::study::EXCITATION;
-use anyhow::{Result, bail};
+use anyhow::{Result, anyhow, bail};
 use std::sync::Arc;
+
+/// The type of a value the coupling moves between units.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ValueType {
+    /// fmi2Real (f64).
+    Real,
+    /// fmi2Integer (i32), also an Enumeration.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+}
+
+/// Which side of a unit a variable is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// An input (causality `input`).
+    Input,
+    /// Something the coupling can read (causality `output` or `calculatedParameter`).
+    Output,
+}
+
+/// Resolves `var` of unit `unit` in a model description: its value reference and type. The
+/// error names the unit, the variable, and what it is instead.
+pub fn resolve_variable(
+    md: &ModelDescription,
+    unit: &str,
+    var: &str,
+    dir: Direction,
+) -> Result<(VarHandle, ValueType)> {
+    let v = md.variable(var).map_err(|e| anyhow!("unit {unit}: {e}"))?;
+    let allowed: &[Causality] = match dir {
+        Direction::Input => &[Causality::Input],
+        Direction::Output => &[Causality::Output, Causality::CalculatedParameter],
+    };
+    if !allowed.contains(&v.causality) {
+        bail!(
+            "unit {unit}: variable {var:?} has causality {:?}, expected one of {allowed:?}",
+            v.causality
+        );
+    }
+    let ty = match v.variable_type {
+        VariableType::Real { .. } => ValueType::Real,
+        VariableType::Integer { .. } | VariableType::Enumeration { .. } => ValueType::Integer,
+        VariableType::Boolean { .. } => ValueType::Boolean,
+        _ => bail!("unit {unit}: variable {var:?} is a String, which the coupling does not move"),
+    };
+    Ok((VarHandle(v.value_reference), ty))
+}
 
 /// A resolved variable of a unit (its value reference).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -20,18 +69,57 @@ impl VarHandle {
     }
 }
 
+/// [`resolve_variable`] for a Real variable (what [`Substructure::input`] and
+/// [`Substructure::output`] resolve).
+pub fn resolve_real(
+    md: &ModelDescription,
+    unit: &str,
+    var: &str,
+    dir: Direction,
+) -> Result<VarHandle> {
+    match resolve_variable(md, unit, var, dir)? {
+        (h, ValueType::Real) => Ok(h),
+        (_, ty) => bail!("unit {unit}: variable {var:?} is {ty:?}, not Real"),
+    }
+}
+
 /// A coupled unit. Values are SI as declared by the unit's variables.
 pub trait Substructure: Send {
     /// The unit's name in the study.
     fn name(&self) -> &str;
-    /// Resolves an input variable by name.
+    /// Resolves a Real input variable by name.
     fn input(&self, var: &str) -> Result<VarHandle>;
-    /// Resolves an output variable by name.
+    /// Resolves a Real output variable by name.
     fn output(&self, var: &str) -> Result<VarHandle>;
-    /// Sets inputs (`handles[i]` to `values[i]`), held over the next step.
+    /// Resolves a variable of any type the coupling moves: its handle and type. A unit with
+    /// Real variables only keeps this default.
+    fn variable(&self, var: &str, dir: Direction) -> Result<(VarHandle, ValueType)> {
+        let h = match dir {
+            Direction::Input => self.input(var)?,
+            Direction::Output => self.output(var)?,
+        };
+        Ok((h, ValueType::Real))
+    }
+    /// Sets Real inputs (`handles[i]` to `values[i]`), held over the next step.
     fn set_inputs(&mut self, handles: &[VarHandle], values: &[f64]) -> Result<()>;
-    /// Reads outputs at the current time into `values`.
+    /// Reads Real outputs at the current time into `values`.
     fn get_outputs(&mut self, handles: &[VarHandle], values: &mut [f64]) -> Result<()>;
+    /// Sets Integer inputs.
+    fn set_integers(&mut self, _handles: &[VarHandle], _values: &[i32]) -> Result<()> {
+        bail!("unit {} has no Integer inputs", self.name())
+    }
+    /// Reads Integer outputs.
+    fn get_integers(&mut self, _handles: &[VarHandle], _values: &mut [i32]) -> Result<()> {
+        bail!("unit {} has no Integer outputs", self.name())
+    }
+    /// Sets Boolean inputs.
+    fn set_booleans(&mut self, _handles: &[VarHandle], _values: &[bool]) -> Result<()> {
+        bail!("unit {} has no Boolean inputs", self.name())
+    }
+    /// Reads Boolean outputs.
+    fn get_booleans(&mut self, _handles: &[VarHandle], _values: &mut [bool]) -> Result<()> {
+        bail!("unit {} has no Boolean outputs", self.name())
+    }
     /// Advances from `t` to `t + h` (s).
     fn step(&mut self, t: f64, h: f64) -> Result<()>;
 }

@@ -682,11 +682,28 @@ impl System {
         let _ = writeln!(t, "step {} s ({} Hz)", s.step, 1.0 / s.step);
         let _ = writeln!(t, "\nunits:");
         for u in &s.units {
-            let _ = writeln!(t, "  {:<12} {}", u.name, u.fmu.display());
+            let rate = match u.decimation {
+                1 => String::new(),
+                d => format!("  (every {d} steps: {} Hz)", 1.0 / (f64::from(d) * s.step)),
+            };
+            let _ = writeln!(t, "  {:<12} {}{rate}", u.name, u.fmu.display());
         }
         let _ = writeln!(t, "\nconnections:");
         for c in &s.connections {
             let _ = writeln!(t, "  {:<28} -> {}", c.from.to_string(), c.to);
+        }
+        if !s.overrides.is_empty() {
+            let _ = writeln!(t, "\noverrides:");
+            for o in &s.overrides {
+                let _ = writeln!(
+                    t,
+                    "  {:<28} = {} from {} s until {} s",
+                    o.input.to_string(),
+                    o.value,
+                    o.from,
+                    o.until
+                );
+            }
         }
         let _ = writeln!(t, "\nparameters:");
         for [name, value, unit, range, source] in &self.parameter_table {

@@ -78,6 +78,17 @@ pub struct UnitSettings {
     pub fmu: String,
     /// Parameter values (the last assignment of each).
     pub parameters: BTreeMap<String, ParamValue>,
+    /// Stepped every `decimation` communication steps (absent: 1).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub decimation: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn is_one(d: &u32) -> bool {
+    *d == 1
 }
 
 /// Everything that determines a campaign's results. A resumed campaign must have exactly the
@@ -104,6 +115,9 @@ pub struct CampaignSettings {
     pub units: Vec<UnitSettings>,
     /// The connections, `from -> to`, the excitation's included.
     pub connections: Vec<String>,
+    /// The scheduled overrides, `input = value from t0 s until t1 s` (absent: none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub overrides: Vec<String>,
     /// The record: name, SHA-256 of its file, number of samples.
     pub record: serde_json::Value,
     /// The excitation settings of the study (before any campaign input changes them).
@@ -177,12 +191,23 @@ impl CampaignSettings {
                         .iter()
                         .map(|p| (p.var.clone(), p.value.clone()))
                         .collect(),
+                    decimation: u.decimation,
                 })
                 .collect(),
             connections: s
                 .connections
                 .iter()
                 .map(|c| format!("{} -> {}", c.from, c.to))
+                .collect(),
+            overrides: s
+                .overrides
+                .iter()
+                .map(|o| {
+                    format!(
+                        "{} = {} from {} s until {} s",
+                        o.input, o.value, o.from, o.until
+                    )
+                })
                 .collect(),
             record: serde_json::json!({
                 "name": record.name, "sha256": record.sha256, "samples": record.time.len(),
@@ -311,7 +336,7 @@ fn run_sample(
         &system.assignments(inputs),
         accel,
         system.study.step,
-        &system.study.connections,
+        &system.study,
         probes,
     )?;
     crate::qoi::evaluate(
