@@ -3,7 +3,7 @@
 //! assumes a value reference, and nothing here knows which models the FMUs hold.
 
 use crate::backend::{Backend, UnitFactory};
-use crate::importer::{Causality, Fmu, Instance, ModelDescription, VariableType};
+use crate::importer::{Causality, Fmu, Instance, ModelDescription, UnpackedFmu, VariableType};
 use crate::study::UnitSpec;
 use crate::substructure::{Substructure, VarHandle};
 use crate::system::{Assignment, TypedValue};
@@ -120,25 +120,21 @@ impl Grouped {
     }
 }
 
-/// A worker's own copies of the FMUs (each `Fmu::open` unpacks and loads its own binary, as
-/// the importer recommends for parallel workers); every run instantiates them afresh.
+/// A worker's own loaded copies of the FMUs (each loads its own copy of every binary from the
+/// archives the backend unpacked once, as the importer recommends for parallel workers); every
+/// run instantiates them afresh.
 pub struct FmuFactory {
     fmus: Vec<(String, Arc<Fmu>)>,
 }
 
 impl FmuFactory {
-    /// Opens the FMU of each unit.
-    pub fn open(units: &[UnitSpec]) -> Result<FmuFactory> {
+    /// Loads the binary of each unpacked unit.
+    fn load(unpacked: &[(UnitSpec, Arc<UnpackedFmu>)]) -> Result<FmuFactory> {
         let mut fmus = Vec::new();
-        for u in units {
-            if !u.fmu.is_file() {
-                bail!(
-                    "{}: FMU {} not found (build srths's own with `scripts/build-fmus`, or pass --fmu-dir)",
-                    u.at,
-                    u.fmu.display()
-                );
-            }
-            let fmu = Fmu::open(&u.fmu).with_context(|| format!("{}: unit {}", u.at, u.name))?;
+        for (u, archive) in unpacked {
+            let fmu = archive
+                .load()
+                .with_context(|| format!("{}: unit {}", u.at, u.name))?;
             fmus.push((u.name.clone(), Arc::new(fmu)));
         }
         Ok(FmuFactory { fmus })
@@ -189,45 +185,57 @@ impl UnitFactory for FmuFactory {
     }
 }
 
-/// The FMU back end over the units of a study.
+/// The FMU back end over the units of a study: each unit's archive is unpacked once per
+/// process and shared by the workers' factories (its folder is removed when the backend and
+/// every factory are dropped).
 pub struct FmuBackend {
-    units: Vec<UnitSpec>,
-    descriptions: Vec<(String, ModelDescription)>,
+    unpacked: Vec<(UnitSpec, Arc<UnpackedFmu>)>,
     description: serde_json::Value,
 }
 
 impl FmuBackend {
-    /// Checks that every unit's FMU opens, and records its GUID, generation tool and the
-    /// SHA-256 of the file (the GUID names the interface; the hash pins the binary, so that a
-    /// campaign does not resume on rebuilt FMUs). The folder is not recorded: the same FMUs
-    /// elsewhere are the same campaign.
+    /// Unpacks every unit's FMU, checks that its binary loads, and records its GUID, generation
+    /// tool and the SHA-256 of the file (the GUID names the interface; the hash pins the
+    /// binary, so that a campaign does not resume on rebuilt FMUs). The folder is not recorded:
+    /// the same FMUs elsewhere are the same campaign.
     pub fn new(units: &[UnitSpec]) -> Result<FmuBackend> {
-        let probe = FmuFactory::open(units)?;
+        let mut unpacked = Vec::new();
+        for u in units {
+            if !u.fmu.is_file() {
+                bail!(
+                    "{}: FMU {} not found (build srths's own with `scripts/build-fmus`, or pass --fmu-dir)",
+                    u.at,
+                    u.fmu.display()
+                );
+            }
+            let archive = UnpackedFmu::unpack(&u.fmu)
+                .with_context(|| format!("{}: unit {}", u.at, u.name))?;
+            unpacked.push((u.clone(), archive));
+        }
+        // The probe: every binary loads (then is closed again; the first worker reuses its file).
+        FmuFactory::load(&unpacked)?;
         let mut fmus = serde_json::Map::new();
-        let mut descriptions = Vec::new();
-        for (unit, fmu) in &probe.fmus {
-            let bytes = std::fs::read(fmu.path())
-                .with_context(|| format!("cannot read {}", fmu.path().display()))?;
-            let md = fmu.model_description();
+        for (u, archive) in &unpacked {
+            let bytes = std::fs::read(archive.path())
+                .with_context(|| format!("cannot read {}", archive.path().display()))?;
+            let md = archive.model_description();
             let sha256: String = Sha256::digest(&bytes)
                 .iter()
                 .map(|b| format!("{b:02x}"))
                 .collect();
             fmus.insert(
-                unit.clone(),
+                u.name.clone(),
                 serde_json::json!({
-                    "file_name": fmu.path().file_name().map(|n| n.to_string_lossy()),
+                    "file_name": archive.path().file_name().map(|n| n.to_string_lossy()),
                     "sha256": sha256,
                     "guid": md.guid,
                     "model_name": md.model_name,
                     "generation_tool": md.generation_tool,
                 }),
             );
-            descriptions.push((unit.clone(), md.clone()));
         }
         Ok(FmuBackend {
-            units: units.to_vec(),
-            descriptions,
+            unpacked,
             description: serde_json::json!({ "kind": "fmu", "fmus": fmus }),
         })
     }
@@ -238,12 +246,86 @@ impl Backend for FmuBackend {
         self.description.clone()
     }
     fn model_description(&self, unit: &str) -> Option<&ModelDescription> {
-        self.descriptions
+        self.unpacked
             .iter()
-            .find(|(u, _)| u == unit)
-            .map(|(_, md)| md)
+            .find(|(u, _)| u.name == unit)
+            .map(|(_, archive)| archive.model_description())
     }
     fn factory(&self) -> Result<Box<dyn UnitFactory>> {
-        Ok(Box::new(FmuFactory::open(&self.units)?))
+        Ok(Box::new(FmuFactory::load(&self.unpacked)?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::Loc;
+    use std::io::Write;
+
+    /// An FMU holding the importer's C test binary (build.rs) as `integrator`.
+    fn integrator_fmu(folder: &std::path::Path) -> PathBuf {
+        let path = folder.join("integrator.fmu");
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        let options = zip::write::SimpleFileOptions::default();
+        zip.start_file("modelDescription.xml", options).unwrap();
+        zip.write_all(
+            br#"<fmiModelDescription fmiVersion="2.0" modelName="integrator" guid="{g}">
+  <CoSimulation modelIdentifier="integrator"/>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="30" causality="output"><Real/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>"#,
+        )
+        .unwrap();
+        zip.start_file("binaries/linux64/integrator.so", options)
+            .unwrap();
+        let binary =
+            std::path::Path::new(env!("SRTHS_IMPORTER_TEST_BINARIES")).join("integrator.so");
+        zip.write_all(&std::fs::read(binary).unwrap()).unwrap();
+        zip.finish().unwrap();
+        path
+    }
+
+    /// Issue 12, item 3: the workers' factories share one unpack folder (before, each factory
+    /// unpacked the archive again), each loads its own copy of the binary, and the folder goes
+    /// when the backend and the factories are dropped.
+    #[test]
+    fn workers_share_one_unpack_folder_and_load_their_own_binary() {
+        let dir = tempfile::tempdir().unwrap();
+        let unit = UnitSpec {
+            name: "i".to_owned(),
+            fmu: integrator_fmu(dir.path()),
+            parameters: Vec::new(),
+            at: Loc::cli("test"),
+        };
+        let backend = FmuBackend::new(std::slice::from_ref(&unit)).unwrap();
+        let folder = backend.unpacked[0].1.folder().to_owned();
+        let factories: Vec<FmuFactory> = (0..3)
+            .map(|_| FmuFactory::load(&backend.unpacked).unwrap())
+            .collect();
+        for f in &factories {
+            assert_eq!(f.fmus[0].1.unpacked_folder(), folder);
+        }
+        let binaries = folder.join("binaries/linux64");
+        let mut files: Vec<String> = std::fs::read_dir(&binaries)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        assert_eq!(
+            files,
+            [
+                "integrator.so",
+                "integrator.srths-copy1.so",
+                "integrator.srths-copy2.so"
+            ]
+        );
+        drop(factories);
+        // A free slot is reused: no fourth file for a later worker.
+        let again = FmuFactory::load(&backend.unpacked).unwrap();
+        assert_eq!(std::fs::read_dir(&binaries).unwrap().count(), 3);
+        drop(again);
+        drop(backend);
+        assert!(!folder.exists(), "{} is left behind", folder.display());
     }
 }

@@ -70,8 +70,9 @@ impl fmt::Display for LoggedMessages {
 /// (its file) or the instance, so that a campaign's error report is self-explanatory.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
-    /// Reading or unpacking the FMU's files failed.
-    #[error("FMU {fmu}: {context}: {source}")]
+    /// Reading or unpacking the FMU's files failed (the I/O error is the `source`, not repeated
+    /// in the message: `{:#}` of an `anyhow::Error` prints the chain once).
+    #[error("FMU {fmu}: {context}")]
     Io {
         /// The FMU (its file).
         fmu: String,
@@ -81,14 +82,23 @@ pub enum ImportError {
         #[source]
         source: std::io::Error,
     },
-    /// The file is not a readable zip archive.
-    #[error("FMU {fmu}: not a valid FMU archive: {source}")]
+    /// The file is not a readable zip archive (the zip error is the `source`).
+    #[error("FMU {fmu}: not a valid FMU archive")]
     Archive {
         /// The FMU (its file).
         fmu: String,
         /// The zip error.
         #[source]
         source: zip::result::ZipError,
+    },
+    /// The archive breaks a rule for untrusted archives: an entry that is not a regular file or
+    /// folder, a path outside the unpack folder, a cap exceeded (see `docs/security.md`).
+    #[error("FMU {fmu}: {message}")]
+    Refused {
+        /// The FMU (its file).
+        fmu: String,
+        /// What is refused, naming the entry.
+        message: String,
     },
     /// `modelDescription.xml` is missing, malformed or breaks an FMI 2.0 rule.
     #[error("FMU {fmu}: modelDescription.xml: {message}")]

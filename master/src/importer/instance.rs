@@ -80,16 +80,16 @@ impl Instance {
         instance_name: &str,
         logging_on: bool,
     ) -> Result<Instance, ImportError> {
-        let fmu = shared.label.clone();
+        let fmu = shared.label().to_owned();
         let argument = |what: &str| ImportError::Argument {
             instance: instance_name.to_owned(),
             function: "fmi2Instantiate",
             message: format!("{what} contains a NUL byte"),
         };
         let c_name = CString::new(instance_name).map_err(|_| argument("the instance name"))?;
-        let c_guid = CString::new(shared.model_description.guid.as_str())
+        let c_guid = CString::new(shared.model_description().guid.as_str())
             .map_err(|_| argument("the GUID"))?;
-        let c_resources = CString::new(shared.resource_location.as_str())
+        let c_resources = CString::new(shared.resource_location())
             .map_err(|_| argument("the resource location"))?;
         let env = InstanceEnv::new(instance_name);
         let callbacks = Box::new(ffi::Fmi2CallbackFunctions {
@@ -139,7 +139,7 @@ impl Instance {
 
     /// The model description of the FMU this instance belongs to.
     pub fn model_description(&self) -> &ModelDescription {
-        &self.shared.model_description
+        self.shared.model_description()
     }
 
     fn functions(&self) -> &Functions {
@@ -782,7 +782,7 @@ impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Instance")
             .field("name", &self.name)
-            .field("fmu", &self.shared.label)
+            .field("fmu", &self.shared.label())
             .field("fatal", &self.fatal)
             .finish()
     }

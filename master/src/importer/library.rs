@@ -3,6 +3,7 @@
 use std::ffi::{CStr, CString, c_void};
 use std::path::{Path, PathBuf};
 
+use super::archive;
 use super::error::ImportError;
 use super::ffi;
 
@@ -74,8 +75,20 @@ unsafe impl Send for Library {}
 unsafe impl Sync for Library {}
 
 impl Library {
-    /// dlopens `path` and resolves the FMI functions; `label` names the FMU in errors.
+    /// dlopens `path` and resolves the FMI functions; `label` names the FMU in errors. Before
+    /// dlopen (which runs the library's constructors, and dies of SIGBUS on a truncated file),
+    /// `path` must be a regular file, not a link, and on Linux an ELF object for this host whose
+    /// segments lie inside the file.
     pub fn load(path: &Path, label: &str) -> Result<Library, ImportError> {
+        let refuse = |message: String| ImportError::Load {
+            fmu: label.to_owned(),
+            path: path.to_owned(),
+            message,
+        };
+        let file = archive::open_regular(path).map_err(|e| refuse(e.to_string()))?;
+        #[cfg(target_os = "linux")]
+        super::elf::check(&file).map_err(refuse)?;
+        drop(file);
         let c_path =
             CString::new(path.as_os_str().as_encoded_bytes()).map_err(|_| ImportError::Load {
                 fmu: label.to_owned(),
@@ -88,7 +101,7 @@ impl Library {
             return Err(ImportError::Load {
                 fmu: label.to_owned(),
                 path: path.to_owned(),
-                message: last_dl_error(),
+                message: without_prefix(last_dl_error(), path),
             });
         }
         let handle = Handle(handle);
@@ -251,6 +264,15 @@ pub unsafe fn c_text(text: *const std::ffi::c_char) -> String {
         unsafe { CStr::from_ptr(text) }
             .to_string_lossy()
             .into_owned()
+    }
+}
+
+/// The loader's message without the leading "`path`: " that the error already says.
+fn without_prefix(message: String, path: &Path) -> String {
+    let prefix = format!("{}: ", path.display());
+    match message.strip_prefix(&prefix) {
+        Some(rest) => rest.to_owned(),
+        None => message,
     }
 }
 

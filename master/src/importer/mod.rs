@@ -2,8 +2,10 @@
 //!
 //! Works for any FMI 2.0 CS FMU with a binary for the running platform: [`Fmu::open`] unpacks the
 //! archive into a temporary folder, checks `modelDescription.xml` ([`ModelDescription`]) and loads
-//! `binaries/<platform>/<modelIdentifier>.so`; [`Fmu::instantiate`] makes an [`Instance`] with
-//! the safe life cycle (setup, initialization, get/set, do_step, terminate, reset, FMU states).
+//! `binaries/<platform>/<modelIdentifier>.so`; [`UnpackedFmu`] unpacks once for several loads
+//! (parallel workers). The archive is untrusted: regular files only, within the caps of
+//! [`ArchiveLimits`], the binary's ELF header checked before dlopen (`docs/security.md`).
+//! [`Fmu::instantiate`] makes an [`Instance`] with the safe life cycle (setup, initialization, get/set, do_step, terminate, reset, FMU states).
 //! Variables are always resolved by name (`real_ref`, `integer_ref`, ...): no value reference is
 //! assumed anywhere.
 //!
@@ -12,6 +14,7 @@
 //! errors of failing calls. Status policy: see [`instance`].
 
 mod archive;
+mod elf;
 mod error;
 mod ffi;
 mod fmu;
@@ -20,8 +23,9 @@ mod library;
 mod logger;
 mod model_description;
 
+pub use archive::{ArchiveLimits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES};
 pub use error::{ImportError, LoggedMessages, Status};
-pub use fmu::Fmu;
+pub use fmu::{Fmu, UnpackedFmu};
 pub use instance::{FmuState, Instance, StatusKind};
 pub use logger::LOG_TARGET;
 pub use model_description::{
