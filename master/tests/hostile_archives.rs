@@ -165,6 +165,36 @@ fn write_raw(path: &Path, entries: &[Entry]) {
     std::fs::write(path, out).unwrap();
 }
 
+/// Writes an empty archive whose Zip64 end of central directory declares 2^40 entries and a
+/// central directory at 2^41 (neither exists): the zip crate must refuse it before it reserves
+/// room for the declared entries.
+fn write_zip64_count(path: &Path) {
+    let mut out = Vec::new();
+    out.extend_from_slice(&0x0606_4b50u32.to_le_bytes());
+    out.extend_from_slice(&44u64.to_le_bytes());
+    out.extend_from_slice(&45u16.to_le_bytes());
+    out.extend_from_slice(&45u16.to_le_bytes());
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&(1u64 << 40).to_le_bytes());
+    out.extend_from_slice(&(1u64 << 40).to_le_bytes());
+    out.extend_from_slice(&0u64.to_le_bytes());
+    out.extend_from_slice(&(1u64 << 41).to_le_bytes());
+    out.extend_from_slice(&0x0706_4b50u32.to_le_bytes());
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&0u64.to_le_bytes());
+    out.extend_from_slice(&1u32.to_le_bytes());
+    out.extend_from_slice(&0x0605_4b50u32.to_le_bytes());
+    out.extend_from_slice(&0u16.to_le_bytes());
+    out.extend_from_slice(&0u16.to_le_bytes());
+    out.extend_from_slice(&0xFFFFu16.to_le_bytes());
+    out.extend_from_slice(&0xFFFFu16.to_le_bytes());
+    out.extend_from_slice(&0xFFFF_FFFFu32.to_le_bytes());
+    out.extend_from_slice(&0xFFFF_FFFFu32.to_le_bytes());
+    out.extend_from_slice(&0u16.to_le_bytes());
+    std::fs::write(path, out).unwrap();
+}
+
 /// Writes a deflated archive holding the model description and `count` bytes of zeros named
 /// `name` (a compression bomb: about 1000 to 1).
 fn write_bomb(path: &Path, name: &str, count: usize) {
@@ -342,6 +372,12 @@ fn cases() -> Vec<Case> {
         ));
     }
     cases.extend([
+        case(
+            "Zip64 end record declaring 2^40 entries",
+            write_zip64_count,
+            "FMU {fmu}: not a valid FMU archive: invalid Zip archive: Invalid EOCD64: \
+             inconsistent number of files",
+        ),
         case(
             "unknown file type",
             |p| write_raw(p, &[typed("resources/odd", S_IFMT | 0o644)]),
