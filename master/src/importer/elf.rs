@@ -212,3 +212,70 @@ pub fn check(file: &File) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::check;
+    use std::io::Write;
+
+    /// `check` on a file holding `bytes`.
+    fn checked(bytes: &[u8]) -> Result<(), String> {
+        let mut file = tempfile::tempfile().unwrap();
+        file.write_all(bytes).unwrap();
+        check(&file)
+    }
+
+    /// A 64-bit little-endian x86-64 header with `phnum` program headers at `phoff`.
+    fn header(phoff: u64, phnum: u16) -> Vec<u8> {
+        let mut h = vec![0x7f, b'E', b'L', b'F', 2, 1, 1, 0];
+        h.resize(64, 0);
+        h[18..20].copy_from_slice(&62u16.to_le_bytes());
+        h[32..40].copy_from_slice(&phoff.to_le_bytes());
+        h[54..56].copy_from_slice(&56u16.to_le_bytes());
+        h[56..58].copy_from_slice(&phnum.to_le_bytes());
+        h
+    }
+
+    #[test]
+    fn short_empty_and_foreign_files_are_named() {
+        assert_eq!(
+            checked(b"").unwrap_err(),
+            "not an ELF file (it starts with nothing: it is empty)"
+        );
+        assert_eq!(
+            checked(b"\x7fELF\x02\x01").unwrap_err(),
+            "truncated ELF file: 6 bytes, shorter than its 64-byte header"
+        );
+        let mut big_endian = header(0, 0);
+        big_endian[5] = 2;
+        big_endian[18..20].copy_from_slice(&21u16.to_be_bytes());
+        assert_eq!(
+            checked(&big_endian).unwrap_err(),
+            "an ELF 64-bit big-endian PowerPC64 binary; this host needs ELF 64-bit x86-64"
+        );
+        let mut unknown = header(0, 0);
+        unknown[18..20].copy_from_slice(&0x1234u16.to_le_bytes());
+        assert_eq!(
+            checked(&unknown).unwrap_err(),
+            "an ELF 64-bit machine 0x1234 binary; this host needs ELF 64-bit x86-64"
+        );
+    }
+
+    #[test]
+    fn program_headers_must_lie_inside_the_file() {
+        assert_eq!(checked(&header(64, 0)), Ok(()));
+        assert_eq!(
+            checked(&header(64, 2)).unwrap_err(),
+            "truncated ELF file: the program headers cover bytes 64..176, the file has 64 bytes"
+        );
+        assert_eq!(
+            checked(&header(u64::MAX, 1)).unwrap_err(),
+            format!(
+                "truncated ELF file: the program headers cover bytes {}..{}, the file has 64 \
+                 bytes",
+                u64::MAX,
+                u64::MAX
+            )
+        );
+    }
+}
