@@ -458,16 +458,19 @@ fn cases() -> Vec<Case> {
             ),
         ),
         case(
-            "foreign ELF (32-bit ARM)",
-            |p| write_raw(p, &with_binary(elf(1, 40, 84))),
-            &format!("{CANNOT_LOAD}: an ELF 32-bit ARM binary; this host needs ELF 64-bit x86-64"),
-        ),
-        case(
             "not an ELF file",
             |p| write_raw(p, &with_binary(b"#!/bin/sh\necho hello\n".to_vec())),
             &format!("{CANNOT_LOAD}: not an ELF file (it starts with 23 21 2f 62)"),
         ),
     ]);
+    // The expected message names this host's machine.
+    if cfg!(target_arch = "x86_64") {
+        cases.push(case(
+            "foreign ELF (32-bit ARM)",
+            |p| write_raw(p, &with_binary(elf(1, 40, 84))),
+            &format!("{CANNOT_LOAD}: an ELF 32-bit ARM binary; this host needs ELF 64-bit x86-64"),
+        ));
+    }
     cases
 }
 
