@@ -285,9 +285,10 @@ pub unsafe fn instantiate<M: Model>(
                 Ok(i) => i,
                 Err(e) => return fail(&name_c, format!("{f}: {e}")),
             };
-        // This model reads no resources; the location is recorded in the log only.
+        // The model gets the folder as a path (Model::initialize_with_resources).
         let resources =
             unsafe { c_str(resource_location, "fmuResourceLocation", f) }.unwrap_or("(none)");
+        instance.set_resources(crate::resources::resource_dir(resources));
         let msg = format!(
             "instantiated {} (resources at {resources})",
             M::INFO.model_name

@@ -186,6 +186,8 @@ pub struct Instance<M: Model> {
     messages: Messages,
     /// [`Slot`]s of the variable table, indexed by value reference.
     slots: Box<[Slot]>,
+    /// The FMU's resources folder, handed to [`Model::initialize_with_resources`].
+    resources: Option<std::path::PathBuf>,
 }
 
 /// A set of phases as a bit mask (bit `phase as u8`), so that a state check is one test.
@@ -297,6 +299,7 @@ impl<M: Model> Instance<M> {
             log: Vec::new(),
             messages: Messages::default(),
             slots: M::VARIABLES.iter().map(Slot::of).collect(),
+            resources: None,
         })
     }
 
@@ -314,6 +317,17 @@ impl<M: Model> Instance<M> {
             model_stale: true,
             outputs_stale: true,
         }
+    }
+
+    /// Sets the FMU's resources folder the model is built with (fmi2Instantiate passes the
+    /// folder of its fmuResourceLocation; `None`: no folder).
+    pub fn set_resources(&mut self, dir: Option<std::path::PathBuf>) {
+        self.resources = dir;
+    }
+
+    /// The FMU's resources folder, if the host gave one.
+    pub fn resources(&self) -> Option<&std::path::Path> {
+        self.resources.as_deref()
     }
 
     /// The instance name given at instantiation.
@@ -459,7 +473,11 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     fn build_model(&mut self, function: &str) -> Result<(), FmiError> {
-        let built = M::initialize(&self.s.values, &mut self.messages);
+        let built = M::initialize_with_resources(
+            &self.s.values,
+            self.resources.as_deref(),
+            &mut self.messages,
+        );
         self.forward();
         let model = built.map_err(|e| FmiError::error(format!("{function}: {e}")))?;
         self.s.model = Some(model);
@@ -831,6 +849,7 @@ impl<M: Model> Instance<M> {
             log: Vec::new(),
             messages: Messages::default(),
             slots: self.slots.clone(),
+            resources: self.resources.clone(),
         };
         probe.deserialize_state(bytes).map_err(|e| FmiError {
             status: e.status,

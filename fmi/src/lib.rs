@@ -18,6 +18,7 @@ pub mod abi;
 pub mod description;
 pub mod instance;
 pub mod model;
+pub mod resources;
 pub mod units;
 pub mod values;
 pub mod variable;

@@ -1,6 +1,8 @@
 //! The safe trait a model implements to become an FMI 2.0 Co-Simulation FMU. A model never sees
 //! a C pointer: it reads and writes [`Values`] and reports errors as `Err(String)`.
 
+use std::path::Path;
+
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -54,6 +56,19 @@ pub trait Model: Sized + Send + Serialize + DeserializeOwned + 'static {
     /// Builds the model from the parameter and input values (each already checked against its
     /// range). Checks that involve several parameters belong here; the error names them.
     fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String>;
+
+    /// Builds the model as [`Model::initialize`] does, given the FMU's `resources/` folder
+    /// (from the host's fmuResourceLocation, see [`crate::resources::resource_dir`]; `None`
+    /// when the host gave none or not a local `file:` URI). The layer calls this one; the
+    /// default ignores the folder. A model that reads files from its resources overrides it.
+    fn initialize_with_resources(
+        values: &Values,
+        resources: Option<&Path>,
+        msg: &mut Messages,
+    ) -> Result<Self, String> {
+        let _ = resources;
+        Self::initialize(values, msg)
+    }
 
     /// Writes the calculated parameters and the outputs at the current state for the current
     /// inputs into `values`.

@@ -199,6 +199,17 @@ impl Variable {
         Self::base(vr, name, Kind::Boolean(Some(start)), description)
     }
 
+    /// A fixed String parameter (a file name, a choice among names); the model checks its value
+    /// at initialisation.
+    pub const fn string_parameter(
+        vr: u32,
+        name: &'static str,
+        start: &'static str,
+        description: &'static str,
+    ) -> Self {
+        Self::base(vr, name, Kind::String(Some(start)), description)
+    }
+
     /// A Real parameter the FMU calculates from the other parameters at initialisation.
     pub const fn calculated_parameter(
         vr: u32,
