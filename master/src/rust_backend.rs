@@ -35,11 +35,13 @@ fn entry<M: Model>() -> Entry {
 }
 
 /// The models srths builds as FMUs, available in-process.
-fn models() -> [Entry; 3] {
+fn models() -> [Entry; 4] {
     [
         entry::<fmu_structure::fmu::StructureFmu>(),
         entry::<fmu_damper::fmu::DamperFmu>(),
         entry::<fmu_controller::fmu::ControllerFmu>(),
+        // In-process it has no resources folder: the built-in record or an absolute path.
+        entry::<fmu_ground_motion::fmu::GroundMotionFmu>(),
     ]
 }
 

@@ -35,6 +35,16 @@ fn open(name: &str, sets: &[&str]) -> Session {
     open_path(&studies_dir().join(name), sets)
 }
 
+/// The study `name` of studies/ with `sets`, opened with the back end `kind`.
+fn open_with(name: &str, sets: &[&str], kind: BackendKind) -> Session {
+    let mut study = Study::read(&studies_dir().join(name), &default_fmu_dir())
+        .unwrap_or_else(|e| panic!("{e:#}"));
+    study
+        .apply_sets(&sets.iter().map(|s| s.to_string()).collect::<Vec<_>>())
+        .unwrap();
+    Session::open(study, kind).unwrap_or_else(|e| panic!("{name}: {e:#}"))
+}
+
 fn run(s: &Session) -> RunOutput {
     s.nominal_run()
         .unwrap_or_else(|e| panic!("{}: {e:#}", s.system.study.source))
@@ -95,6 +105,7 @@ fn every_shipped_study_checks_and_runs() {
         .collect();
     for want in [
         "paper.toml",
+        "ground-motion-fmu.toml",
         "ideal-tracking.toml",
         "intensity-vmax.toml",
         "weak-damper.toml",
@@ -498,4 +509,38 @@ fn weak_damper_reading_generates_a_far_smaller_force() {
         "mean |f| {fp} N vs {fw} N: not a 100 times weaker damper"
     );
     assert!(jw < jp, "J2 {jw} % (weak) is not below {jp} % (SI)");
+}
+
+/// The ground motion as an FMU (studies/ground-motion-fmu.toml) gives the run of the master's
+/// own excitation (studies/paper.toml) bit for bit: every recorded signal, a_g included, and every
+/// QoI, through the FMUs and in-process, over 5 s of the record and a 2 s zero tail.
+#[test]
+fn the_ground_motion_fmu_gives_the_masters_run_bit_for_bit() {
+    let cut = ["excitation.duration=5", "excitation.tail=2"];
+    let fmu_cut = [
+        cut[0],
+        cut[1],
+        "ground_motion.duration=5",
+        "ground_motion.tail=2",
+    ];
+    for kind in [BackendKind::Fmu, BackendKind::Rust] {
+        let master = open_with("paper.toml", &cut, kind);
+        let fmu = open_with("ground-motion-fmu.toml", &fmu_cut, kind);
+        assert!(fmu.system.units.iter().any(|u| u == "ground_motion"));
+        let (a, b) = (run(&master), run(&fmu));
+        assert_eq!(a.series.names, b.series.names);
+        assert_eq!(a.series.time.len(), 5 * 4096 + 2 * 4096 + 1);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a.series.time), bits(&b.series.time));
+        for (name, (x, y)) in a
+            .series
+            .names
+            .iter()
+            .zip(a.series.columns.iter().zip(&b.series.columns))
+        {
+            assert!(peak(x) > 0.0, "{kind:?}: {name} is all zeros");
+            assert!(bits(x) == bits(y), "{kind:?}: {name} differs");
+        }
+        assert_eq!(bits(&a.qois), bits(&b.qois), "{kind:?}: QoIs");
+    }
 }

@@ -23,6 +23,9 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 pub const DEFAULT_RECORD_TEXT: &str = include_str!("../../master/data/elcentro_1940_ns.txt");
 /// Name under which the default record is reported.
 pub const DEFAULT_RECORD_NAME: &str = "elcentro_1940_ns.txt (built in)";
+/// How a study file (`excitation.record`) and the ground-motion FMU (parameter `record`) name
+/// the built-in record.
+pub const BUILT_IN_RECORD: &str = "builtin:elcentro_1940_ns";
 
 /// Unit of the acceleration column of a text record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -48,6 +51,14 @@ impl AccelUnit {
         }
     }
 
+    /// Every unit, in the order of the study file's documentation.
+    pub const ALL: [AccelUnit; 3] = [AccelUnit::G, AccelUnit::MPerS2, AccelUnit::CmPerS2];
+
+    /// The unit of a [`AccelUnit::label`].
+    pub fn from_label(label: &str) -> Option<AccelUnit> {
+        AccelUnit::ALL.into_iter().find(|u| u.label() == label)
+    }
+
     /// Factor converting a value in this unit to m/s^2.
     pub fn to_si(self) -> f64 {
         match self {
@@ -68,6 +79,25 @@ pub enum RecordFormat {
     Text,
     /// PEER NGA `.AT2` (four header lines, then accelerations in g at a fixed DT).
     At2,
+}
+
+impl RecordFormat {
+    /// Every format.
+    pub const ALL: [RecordFormat; 3] = [RecordFormat::Auto, RecordFormat::Text, RecordFormat::At2];
+
+    /// The format as written in a study file (`auto`, `text`, `at2`).
+    pub fn label(self) -> &'static str {
+        match self {
+            RecordFormat::Auto => "auto",
+            RecordFormat::Text => "text",
+            RecordFormat::At2 => "at2",
+        }
+    }
+
+    /// The format of a [`RecordFormat::label`].
+    pub fn from_label(label: &str) -> Option<RecordFormat> {
+        RecordFormat::ALL.into_iter().find(|f| f.label() == label)
+    }
 }
 
 /// An acceleration record sampled at increasing times.

@@ -1,5 +1,6 @@
 //! Packages the srths FMUs: for each model, zips its generated `modelDescription.xml`, the
-//! release shared library as `binaries/linux64/<modelIdentifier>.so` and its documentation into
+//! release shared library as `binaries/linux64/<modelIdentifier>.so`, its documentation and its
+//! resources (the ground-motion FMU's `resources/elcentro_1940_ns.txt`) into
 //! `<out>/<modelIdentifier>.fmu`. Run by `scripts/build-fmus` after the release build.
 //!
 //! Usage: `srths-package <cargo target dir> <output dir>`
@@ -11,7 +12,12 @@ use std::path::{Path, PathBuf};
 use srths_fmi::Model;
 use zip::write::SimpleFileOptions;
 
-fn package<M: Model>(target: &Path, out: &Path) -> Result<PathBuf, String> {
+/// Zips the FMU of `M`, with `resources` as (name inside `resources/`, content).
+fn package<M: Model>(
+    target: &Path,
+    out: &Path,
+    resources: &[(&str, &[u8])],
+) -> Result<PathBuf, String> {
     let id = M::INFO.model_identifier;
     let lib = target.join("release").join(format!("lib{id}.so"));
     let binary = std::fs::read(&lib).map_err(|e| {
@@ -25,7 +31,7 @@ fn package<M: Model>(target: &Path, out: &Path) -> Result<PathBuf, String> {
     let mut zip = zip::ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let description = srths_fmi::model_description::<M>();
-    let entries: [(String, &[u8]); 3] = [
+    let mut entries: Vec<(String, &[u8])> = vec![
         ("modelDescription.xml".into(), description.as_bytes()),
         (format!("binaries/linux64/{id}.so"), &binary),
         (
@@ -33,6 +39,11 @@ fn package<M: Model>(target: &Path, out: &Path) -> Result<PathBuf, String> {
             M::INFO.documentation.as_bytes(),
         ),
     ];
+    entries.extend(
+        resources
+            .iter()
+            .map(|(n, d)| (format!("resources/{n}"), *d)),
+    );
     for (name, data) in entries {
         zip.start_file(name.as_str(), opts.unix_permissions(0o755))
             .and_then(|()| zip.write_all(data).map_err(Into::into))
@@ -55,9 +66,19 @@ fn main() {
         std::process::exit(1);
     }
     let results = [
-        package::<fmu_structure::fmu::StructureFmu>(target, out),
-        package::<fmu_damper::fmu::DamperFmu>(target, out),
-        package::<fmu_controller::fmu::ControllerFmu>(target, out),
+        package::<fmu_structure::fmu::StructureFmu>(target, out, &[]),
+        package::<fmu_damper::fmu::DamperFmu>(target, out, &[]),
+        package::<fmu_controller::fmu::ControllerFmu>(target, out, &[]),
+        // The built-in record as a file too, so that record = "elcentro_1940_ns.txt" plays it
+        // from resources/ (and a user sees the format by example).
+        package::<fmu_ground_motion::fmu::GroundMotionFmu>(
+            target,
+            out,
+            &[(
+                "elcentro_1940_ns.txt",
+                srths_record::record::DEFAULT_RECORD_TEXT.as_bytes(),
+            )],
+        ),
     ];
     let mut failed = false;
     for r in results {

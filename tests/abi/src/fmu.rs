@@ -30,8 +30,9 @@ pub struct Fmu {
     pub md: ModelDescription,
 }
 
-/// The FMUs of srths, by short name: package `srths-<name>-fmu`, binary `libsrths_<name>.so`.
-pub const FMUS: &[&str] = &["structure", "damper", "controller"];
+/// The FMUs of srths, by short name: package `srths-<name>-fmu` (`_` written `-`), binary
+/// `libsrths_<name>.so`.
+pub const FMUS: &[&str] = &["structure", "damper", "controller", "ground_motion"];
 
 static BUILT: OnceLock<()> = OnceLock::new();
 
@@ -47,7 +48,10 @@ pub fn build_binary(name: &str) -> PathBuf {
     BUILT.get_or_init(|| {
         let mut args = vec!["build".to_owned(), "--release".into(), "--quiet".into()];
         for f in FMUS {
-            args.extend(["-p".to_owned(), format!("srths-{f}-fmu")]);
+            args.extend([
+                "-p".to_owned(),
+                format!("srths-{}-fmu", f.replace('_', "-")),
+            ]);
         }
         let command = format!(
             "CARGO_TARGET_DIR={} cargo {}",

@@ -2,7 +2,7 @@
 
 use srths_abi_tests::checks::{Case, foreign_fmu_state_is_rejected};
 
-const FMUS: [Case; 3] = [
+const FMUS: [Case; 4] = [
     Case {
         fmu: "structure",
         positive_parameters: &[],
@@ -19,6 +19,12 @@ const FMUS: [Case; 3] = [
         fmu: "controller",
         positive_parameters: &[],
         inputs: &[("x_ref", 0.002, 1.5)],
+        steps: 8,
+    },
+    Case {
+        fmu: "ground_motion",
+        positive_parameters: &[],
+        inputs: &[],
         steps: 8,
     },
 ];

@@ -26,6 +26,12 @@ const FMUS: &[Case] = &[
         inputs: &[("x_ref", 0.002, 1.5), ("x_meas", 0.0018, 1.5)],
         steps: 1,
     },
+    Case {
+        fmu: "ground_motion",
+        positive_parameters: &[],
+        inputs: &[],
+        steps: 1,
+    },
 ];
 
 #[test]

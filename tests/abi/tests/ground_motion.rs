@@ -1,0 +1,130 @@
+//! C-ABI tests of the ground-motion FMU (`libsrths_ground_motion.so`), loaded with dlopen.
+//!
+//! It has no inputs, so the generic checks that set an input (illegal calls, unknown value
+//! references, wrong types, NULL pointers, unsupported functions, threads, reset: each of them
+//! sets or scales `case.inputs[0]`) do not apply; every other generic check runs, and the
+//! checks below cover what is particular to it: the record read from the resources folder the
+//! host passes, and a bad record failing fmi2ExitInitializationMode with file and line.
+
+use srths_abi_tests::checks::{Case, ok};
+use srths_abi_tests::ffi::{ERROR, Status};
+use srths_abi_tests::{Instance, Options, assert_one_error};
+use std::ffi::CString;
+use std::path::PathBuf;
+
+pub const CASE: Case = Case {
+    fmu: "ground_motion",
+    positive_parameters: &[],
+    inputs: &[],
+    // 0.25 s of El Centro.
+    steps: 1024,
+};
+
+srths_abi_tests::abi_checks!(@tests CASE;
+    life_cycle,
+    exports_exactly_fmi2_cs,
+    fixed_parameters_cannot_change_after_init,
+    non_finite_values_are_rejected,
+    out_of_range_parameters_are_rejected,
+    bad_steps_are_rejected,
+    bad_instantiations_return_null,
+    null_callbacks_and_resource_locations_work,
+    percent_signs_are_printed_literally,
+    debug_logging_honours_categories,
+    state_rollback_is_exact,
+    serialized_state_round_trips,
+    corrupted_states_are_rejected,
+);
+
+#[test]
+fn model_description_obeys_fmi_rules() {
+    let md = &CASE.fmu().md;
+    md.check_fmi_rules().unwrap();
+    assert_eq!(md.model_identifier(), "srths_ground_motion");
+}
+
+/// A fresh folder under the temp dir holding `files` (name, content), and its file URI.
+fn resources(tag: &str, files: &[(&str, &str)]) -> (PathBuf, String) {
+    let dir = std::env::temp_dir().join(format!("srths-abi-gm-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let uri = format!("file://{}/", dir.display());
+    (dir, uri)
+}
+
+fn set_string(inst: &Instance, name: &str, value: &str) -> Status {
+    let vr = inst.vr(name);
+    let v = CString::new(value).unwrap();
+    let p = v.as_ptr();
+    unsafe { (inst.f().fmi2SetString)(inst.c, &vr, 1, &p) }
+}
+
+/// An instance with `record` (a name in the folder of `uri`) in initialisation mode.
+fn with_record<'a>(uri: &str, record: &str) -> Instance<'a> {
+    let opts = Options {
+        resources: Some(uri.into()),
+        ..Options::default()
+    };
+    let inst = Instance::with(CASE.fmu(), &opts).unwrap_or_else(|log| panic!("{log:#?}"));
+    ok(&inst, inst.setup(0.0), "fmi2SetupExperiment");
+    ok(&inst, inst.enter_init(), "fmi2EnterInitializationMode");
+    ok(
+        &inst,
+        set_string(&inst, "record", record),
+        "fmi2SetString(record)",
+    );
+    inst
+}
+
+#[test]
+fn a_record_in_the_resources_folder_is_played() {
+    let (dir, uri) = resources("ok", &[("r m.txt", "0 0\n0.5 1\n1 -2\n")]);
+    // The host's URI escapes the space.
+    let inst = with_record(&uri.replace(' ', "%20"), "r m.txt");
+    ok(
+        &inst,
+        set_string(&inst, "units", "m/s2"),
+        "fmi2SetString(units)",
+    );
+    ok(&inst, inst.exit_init(), "fmi2ExitInitializationMode");
+    let h = CASE.h();
+    let mut got = vec![inst.real("a_g")];
+    for k in 0..4096 {
+        ok(&inst, inst.do_step(k as f64 * h, h), "fmi2DoStep");
+        got.push(inst.real("a_g"));
+    }
+    // Linear between the samples: a_g(0.25 s) = 0.5, a_g(0.5 s) = 1, a_g(1 s) = -2 (exact in binary).
+    assert_eq!(
+        (got[0], got[1024], got[2048], got[4096]),
+        (0.0, 0.5, 1.0, -2.0)
+    );
+    assert_eq!(inst.real("end_time"), 1.0);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_bad_record_fails_the_initialisation_naming_file_and_line() {
+    let (dir, uri) = resources(
+        "bad",
+        &[("bad.AT2", "a\nb\nc\nNPTS= 3, DT= .01 SEC\n.1 .2 zz\n")],
+    );
+    let inst = with_record(&uri, "bad.AT2");
+    inst.take_log();
+    assert_eq!(inst.exit_init(), ERROR);
+    assert_one_error(
+        &inst.take_log(),
+        &["fmi2ExitInitializationMode", "bad.AT2", "line 5", "\"zz\""],
+    );
+    // A missing file and a name outside the folder are errors too, naming the parameter or file.
+    let inst = with_record(&uri, "missing.txt");
+    inst.take_log();
+    assert_eq!(inst.exit_init(), ERROR);
+    assert_one_error(&inst.take_log(), &["missing.txt"]);
+    let inst = with_record(&uri, "../bad.AT2");
+    inst.take_log();
+    assert_eq!(inst.exit_init(), ERROR);
+    assert_one_error(&inst.take_log(), &["parameter 'record'", ".."]);
+    std::fs::remove_dir_all(dir).unwrap();
+}
