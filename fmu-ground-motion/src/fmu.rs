@@ -1,12 +1,13 @@
 //! The ground motion as an FMI 2.0 Co-Simulation model: its variable table (the single source of
-//! the model description) and the [`Model`] implementation.
+//! the model description) and the [`Model`](srths_fmi::Model) implementation.
 //!
 //! The record is read at initialisation (fmi2ExitInitializationMode), from the built-in El
 //! Centro 1940 N-S, a file in the FMU's `resources/` folder or an absolute path, by the reader
 //! of `srths-record`; a file that cannot be read or parsed fails the initialisation with
 //! fmi2Error and a message naming the file and the line. The samples are
-//! [`GroundMotion::at`] of the time since the first communication point, the same function the
-//! master's excitation samples, so both give the same a_g bit for bit.
+//! [`GroundMotion::at`](srths_record::GroundMotion::at) of the time since the first
+//! communication point, the same function the master's excitation samples, so both give the
+//! same a_g bit for bit.
 
 use std::path::{Component, Path, PathBuf};
 

@@ -28,8 +28,9 @@ pub const DEFAULT_STUDY_NAME: &str = "studies/paper.toml (built in)";
 /// The name of the excitation's own unit: output `a_g` (m/s^2), parameters `intensity` (1),
 /// `tail` (s) and `duration` (s).
 pub const EXCITATION: &str = "excitation";
-/// The name of the built-in El Centro 1940 N-S record in a study's `excitation.record`.
-pub const BUILT_IN_RECORD: &str = "builtin:elcentro_1940_ns";
+/// The name of the built-in El Centro 1940 N-S record in a study's `excitation.record` (also the
+/// ground-motion FMU's default `record`).
+pub use crate::record::BUILT_IN_RECORD;
 /// Parameters of the excitation unit that a campaign or `--set` may change.
 pub const EXCITATION_PARAMETERS: [&str; 3] = ["intensity", "tail", "duration"];
 /// Placeholder in a unit's `fmu` path for the FMU folder (`--fmu-dir`, `$SRTHS_FMU_DIR`, or
