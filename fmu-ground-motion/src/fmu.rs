@@ -44,7 +44,9 @@ pub const COLUMN: Variable = Variable::integer_parameter(
     3,
     "column",
     1,
-    Range::Positive,
+    // At least 1 (column 0 is the time); written as an interval so that the model description
+    // states min="1" whatever the layer writes for Range::Positive.
+    Range::Between(1.0, i32::MAX as f64),
     "0-based column of the acceleration in a text record (column 0 is the time, s)",
 );
 /// Scale factor on the record.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.GroundMotion" guid="{49624a6f-834a-23f6-a075-4c9339ad5b4a}" description="Ground motion of the srths hybrid model: a record (El Centro 1940 N-S by default) scaled, cut, extended by a zero tail and interpolated linearly, as a_g in m/s^2" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.GroundMotion" guid="{dc3b47eb-8069-5897-6e2d-2bb56e819eb8}" description="Ground motion of the srths hybrid model: a record (El Centro 1940 N-S by default) scaled, cut, extended by a zero tail and interpolated linearly, as a_g in m/s^2" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_ground_motion" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
@@ -27,7 +27,7 @@
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="column" valueReference="3" description="0-based column of the acceleration in a text record (column 0 is the time, s)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+      <Integer min="1" max="2147483647" start="1"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="intensity" valueReference="4" description="Scale factor on the record, dimensionless (0.4: the benchmark&apos;s 40 %)" causality="parameter" variability="fixed" initial="exact">
