@@ -179,6 +179,8 @@ const fn kind_tag(kind: &Kind) -> u8 {
 pub struct Instance<M: Model> {
     name: String,
     guid: String,
+    /// The FMU's resources folder, handed to [`Model::initialize_with_resources`].
+    resources: Option<std::path::PathBuf>,
     s: Snapshot<M>,
     log_mask: u32,
     log: Vec<LogRecord>,
@@ -186,8 +188,6 @@ pub struct Instance<M: Model> {
     messages: Messages,
     /// [`Slot`]s of the variable table, indexed by value reference.
     slots: Box<[Slot]>,
-    /// The FMU's resources folder, handed to [`Model::initialize_with_resources`].
-    resources: Option<std::path::PathBuf>,
 }
 
 /// A set of phases as a bit mask (bit `phase as u8`), so that a state check is one test.
@@ -290,6 +290,7 @@ impl<M: Model> Instance<M> {
         Ok(Instance {
             name: name.to_owned(),
             guid: own,
+            resources: None,
             s: Self::start(),
             log_mask: if logging_on {
                 u32::MAX
@@ -299,7 +300,6 @@ impl<M: Model> Instance<M> {
             log: Vec::new(),
             messages: Messages::default(),
             slots: M::VARIABLES.iter().map(Slot::of).collect(),
-            resources: None,
         })
     }
 
@@ -844,12 +844,12 @@ impl<M: Model> Instance<M> {
         let mut probe = Instance::<M> {
             name: self.name.clone(),
             guid: self.guid.clone(),
+            resources: self.resources.clone(),
             s: Self::start(),
             log_mask: 0,
             log: Vec::new(),
             messages: Messages::default(),
             slots: self.slots.clone(),
-            resources: self.resources.clone(),
         };
         probe.deserialize_state(bytes).map_err(|e| FmiError {
             status: e.status,
