@@ -1,10 +1,12 @@
 //! C-ABI tests of the ground-motion FMU (`libsrths_ground_motion.so`), loaded with dlopen.
 //!
-//! It has no inputs, so the generic checks that set an input (illegal calls, unknown value
-//! references, wrong types, NULL pointers, unsupported functions, threads, reset: each of them
-//! sets or scales `case.inputs[0]`) do not apply; every other generic check runs, and the
-//! checks below cover what is particular to it: the record read from the resources folder the
-//! host passes, and a bad record failing fmi2ExitInitializationMode with file and line.
+//! It has no inputs, so the generic checks that set or scale `case.inputs[0]` (illegal calls,
+//! unknown value references, wrong types, NULL pointers, unsupported functions, threads, reset)
+//! do not apply as written; every other generic check runs. The checks below cover threads and
+//! reset with the intensity and the record in place of an input, and what is particular to this
+//! FMU: the record read from the resources folder the host passes, and a bad record failing
+//! fmi2ExitInitializationMode with file and line. (The argument and state checks that need an
+//! input exercise the layer's code shared by every srths FMU; the other three FMUs run them.)
 
 use srths_abi_tests::checks::{Case, ok};
 use srths_abi_tests::ffi::{ERROR, Status};
@@ -126,5 +128,82 @@ fn a_bad_record_fails_the_initialisation_naming_file_and_line() {
     inst.take_log();
     assert_eq!(inst.exit_init(), ERROR);
     assert_one_error(&inst.take_log(), &["parameter 'record'", ".."]);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `n` steps of `case.h()` from an initialised instance; a_g after each.
+fn played(inst: &Instance, n: usize) -> Vec<u64> {
+    let h = CASE.h();
+    (0..n)
+        .map(|k| {
+            ok(inst, inst.do_step(k as f64 * h, h), "fmi2DoStep");
+            inst.real("a_g").to_bits()
+        })
+        .collect()
+}
+
+fn get_string(inst: &Instance, name: &str) -> String {
+    let vr = inst.vr(name);
+    let mut p: *const std::ffi::c_char = std::ptr::null();
+    ok(
+        inst,
+        unsafe { (inst.f().fmi2GetString)(inst.c, &vr, 1, &mut p) },
+        "fmi2GetString",
+    );
+    unsafe { std::ffi::CStr::from_ptr(p) }
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// The generic threads check scales the inputs; this FMU has none, so its two runs differ by the
+/// intensity: two instances on two threads give the bits of the same runs done one after the
+/// other.
+#[test]
+fn threads_match_a_serial_run_at_two_intensities() {
+    let one = |intensity: f64, name: &str| {
+        let inst = Instance::named(CASE.fmu(), name);
+        srths_abi_tests::checks::initialize(&inst, &[("intensity", intensity)]);
+        played(&inst, CASE.steps)
+    };
+    let serial = [one(1.0, "serial-1"), one(0.7, "serial-2")];
+    assert!(
+        serial[0] != serial[1],
+        "the two intensities must give different a_g"
+    );
+    let parallel = std::thread::scope(|s| {
+        let t1 = s.spawn(|| one(1.0, "thread-1"));
+        let t2 = s.spawn(|| one(0.7, "thread-2"));
+        [t1.join().unwrap(), t2.join().unwrap()]
+    });
+    assert!(
+        parallel == serial,
+        "threaded runs differ from the serial runs"
+    );
+}
+
+/// fmi2Reset after a run with another record and intensity: the String and Real parameters are
+/// back at their start values and the run is a fresh instance's.
+#[test]
+fn reset_restores_the_record_and_the_intensity() {
+    let (dir, uri) = resources("reset", &[("r.txt", "0 0\n0.1 1\n")]);
+    let fresh = {
+        let inst = Instance::named(CASE.fmu(), "fresh");
+        srths_abi_tests::checks::initialize(&inst, &[]);
+        played(&inst, 64)
+    };
+    let inst = with_record(&uri, "r.txt");
+    ok(&inst, inst.set_named(&[("intensity", 2.0)]), "fmi2SetReal");
+    ok(&inst, inst.exit_init(), "fmi2ExitInitializationMode");
+    assert!(
+        played(&inst, 64) != fresh,
+        "another record played the same a_g"
+    );
+    ok(&inst, inst.reset(), "fmi2Reset");
+    ok(&inst, inst.setup(0.0), "fmi2SetupExperiment");
+    ok(&inst, inst.enter_init(), "fmi2EnterInitializationMode");
+    assert_eq!(get_string(&inst, "record"), "builtin:elcentro_1940_ns");
+    assert_eq!(inst.real("intensity"), 1.0);
+    ok(&inst, inst.exit_init(), "fmi2ExitInitializationMode");
+    assert_eq!(played(&inst, 64), fresh);
     std::fs::remove_dir_all(dir).unwrap();
 }
