@@ -179,6 +179,8 @@ const fn kind_tag(kind: &Kind) -> u8 {
 pub struct Instance<M: Model> {
     name: String,
     guid: String,
+    /// The FMU's resources folder, handed to [`Model::initialize_with_resources`].
+    resources: Option<std::path::PathBuf>,
     s: Snapshot<M>,
     log_mask: u32,
     log: Vec<LogRecord>,
@@ -288,6 +290,7 @@ impl<M: Model> Instance<M> {
         Ok(Instance {
             name: name.to_owned(),
             guid: own,
+            resources: None,
             s: Self::start(),
             log_mask: if logging_on {
                 u32::MAX
@@ -314,6 +317,17 @@ impl<M: Model> Instance<M> {
             model_stale: true,
             outputs_stale: true,
         }
+    }
+
+    /// Sets the FMU's resources folder the model is built with (fmi2Instantiate passes the
+    /// folder of its fmuResourceLocation; `None`: no folder).
+    pub fn set_resources(&mut self, dir: Option<std::path::PathBuf>) {
+        self.resources = dir;
+    }
+
+    /// The FMU's resources folder, if the host gave one.
+    pub fn resources(&self) -> Option<&std::path::Path> {
+        self.resources.as_deref()
     }
 
     /// The instance name given at instantiation.
@@ -459,7 +473,11 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     fn build_model(&mut self, function: &str) -> Result<(), FmiError> {
-        let built = M::initialize(&self.s.values, &mut self.messages);
+        let built = M::initialize_with_resources(
+            &self.s.values,
+            self.resources.as_deref(),
+            &mut self.messages,
+        );
         self.forward();
         let model = built.map_err(|e| FmiError::error(format!("{function}: {e}")))?;
         self.s.model = Some(model);
@@ -826,6 +844,7 @@ impl<M: Model> Instance<M> {
         let mut probe = Instance::<M> {
             name: self.name.clone(),
             guid: self.guid.clone(),
+            resources: self.resources.clone(),
             s: Self::start(),
             log_mask: 0,
             log: Vec::new(),
