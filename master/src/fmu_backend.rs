@@ -307,6 +307,7 @@ mod tests {
             name: "i".to_owned(),
             fmu: integrator_fmu(dir.path()),
             parameters: Vec::new(),
+            decimation: 1,
             at: Loc::cli("test"),
         };
         let backend = FmuBackend::new(std::slice::from_ref(&unit)).unwrap();
