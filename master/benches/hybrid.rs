@@ -192,6 +192,7 @@ fn campaign_seconds(session: &Session, n: usize, workers: usize) -> (f64, f64, f
                 workers,
                 progress: false,
                 shard: None,
+                retry_failed: false,
             };
             let start = Instant::now();
             let (c0, s0) = (process_cpu(), host_steal());

@@ -236,6 +236,9 @@ struct CampaignArgs {
     /// OUT/shards/K-of-N.csv (merge the shards with `srths campaign merge OUT`).
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
+    /// On resume, run again the samples recorded `failed`.
+    #[arg(long)]
+    retry_failed: bool,
 }
 
 #[derive(Args)]
@@ -321,7 +324,9 @@ fn session(c: &Common) -> Result<Session> {
         ("duration", c.duration),
     ] {
         if let Some(v) = v {
-            sets.push(format!("{EXCITATION}.{name}={v}"));
+            // `{:?}` keeps 1e300 as `1e300` (Display writes 301 digits, not read back as a
+            // number).
+            sets.push(format!("{EXCITATION}.{name}={v:?}"));
         }
     }
     study.apply_sets(&sets)?;
@@ -439,6 +444,11 @@ fn campaign_session(a: &DesignArgs) -> Result<(Session, Vec<Vec<f64>>)> {
         }
         c.samples = n;
     }
+    let what = match a.samples {
+        Some(_) => "--samples".to_string(),
+        None => format!("{}: [campaign] samples", s.system.study.source),
+    };
+    campaign::check_samples(c.samples, c.inputs.len(), s.system.study.qois.len(), &what)?;
     if let Some(seed) = a.seed {
         c.seed = seed;
     }
@@ -467,6 +477,7 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
             .as_deref()
             .map(campaign::shard::Shard::parse)
             .transpose()?,
+        retry_failed: a.retry_failed,
     };
     let r = campaign::run_campaign(s.backend.as_ref(), &spec, &a.out)?;
     println!(

@@ -69,6 +69,14 @@ pub fn evaluate(
                 }
             }
         };
+        // A non-finite QoI (a statistic that overflowed, say) is no result.
+        if !value.is_finite() {
+            bail!(
+                "QoI {} ({}) is not finite ({value}): the run gives no result",
+                q.column,
+                q.label
+            );
+        }
         out.push(value);
     }
     Ok(out)
@@ -114,5 +122,29 @@ mod tests {
         assert_eq!(v[3], 0.0);
         let e = evaluate(&[q("x", Stat::Rms, "nope", None, Window::Run)], &s, 1.0, 3).unwrap_err();
         assert!(e.to_string().contains("nope"), "{e}");
+    }
+
+    /// Regression (issue 12, item 10): a statistic that overflows was returned as a QoI.
+    #[test]
+    fn a_non_finite_qoi_is_an_error_naming_it() {
+        let s = Series {
+            names: vec!["a".into()],
+            time: (0..60).map(f64::from).collect(),
+            columns: vec![vec![1e200; 60]],
+        };
+        let ok = q("peak", Stat::PeakAbs, "a", None, Window::Run);
+        assert_eq!(
+            evaluate(std::slice::from_ref(&ok), &s, 1.0, 60).unwrap(),
+            [1e200]
+        );
+        let e = evaluate(
+            &[ok, q("r", Stat::Rms, "a", None, Window::Run)],
+            &s,
+            1.0,
+            60,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("QoI r") && e.contains("not finite (inf)"), "{e}");
     }
 }

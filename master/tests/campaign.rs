@@ -37,6 +37,7 @@ fn spec(s: &Session, design: Vec<Vec<f64>>, workers: usize) -> CampaignSpec<'_> 
         workers,
         progress: false,
         shard: None,
+        retry_failed: false,
     }
 }
 

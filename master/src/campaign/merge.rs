@@ -6,7 +6,7 @@
 //! byte for byte as an unsharded run on one machine writes it, with campaign.json marked
 //! completed, so `srths surrogate` reads a merged campaign as any other.
 
-use super::results_file::{read_rows, write_sorted};
+use super::results_file::{digests_path, read_rows, write_sorted};
 use super::shard::{SHARDS_DIR, Shard, unix_now};
 use super::{
     CAMPAIGN_JSON, CampaignSettings, RESULTS_CSV, json_differences, read_json,
@@ -58,6 +58,12 @@ fn read_sharded(dir: &Path) -> Result<Sharded> {
         .with_context(|| format!("{} not found: not a campaign folder", json.display()))?;
     let settings: CampaignSettings = serde_json::from_value(record["settings"].clone())
         .with_context(|| format!("{}: unreadable campaign settings", json.display()))?;
+    super::check_samples(
+        settings.samples,
+        settings.inputs.len(),
+        settings.qois.len(),
+        &format!("{}: settings.samples", json.display()),
+    )?;
     let distributions: Vec<_> = settings.inputs.iter().map(|i| i.distribution).collect();
     let design = super::design::design_of(
         settings.design,
@@ -117,7 +123,8 @@ fn read_sharded(dir: &Path) -> Result<Sharded> {
                 bail!(
                     "shard {shard} ({}) was made with other settings than the campaign's:\n  {}",
                     json.display(),
-                    diff.iter()
+                    super::shorten(&diff)
+                        .iter()
                         .map(|d| d
                             .replace("recorded", "campaign")
                             .replace("requested", "shard"))
@@ -159,12 +166,19 @@ pub struct MergeReport {
 /// Merges the shards of the campaign in `dir` into `dir/results.csv`. Refuses (naming them)
 /// shards made with other settings, rows that belong to another shard, and missing samples.
 pub fn merge(dir: &Path) -> Result<MergeReport> {
+    let _lock = super::files::Lock::take(
+        &dir.join(super::LOCK_FILE),
+        &format!("campaign folder {}", dir.display()),
+    )?;
+    let results = dir.join(RESULTS_CSV);
+    let json = dir.join(CAMPAIGN_JSON);
+    super::files::remove_stray_temps(&[&json, &results, &digests_path(&results)])?;
     let c = read_sharded(dir)?;
     let header = &c.settings.results_columns;
     let mut rows: BTreeMap<usize, Vec<String>> = BTreeMap::new();
     let mut missing: Vec<String> = Vec::new();
     for f in &c.shards {
-        let (shard_rows, _) = read_rows(&f.csv, header, &c.design)?;
+        let shard_rows = read_rows(&f.csv, header, &c.design)?.rows;
         if let Some(s) = shard_rows.keys().find(|s| !f.shard.owns(**s)) {
             bail!(
                 "{}: sample {s} does not belong to shard {}",
@@ -204,7 +218,6 @@ pub fn merge(dir: &Path) -> Result<MergeReport> {
         .filter(|(_, f)| f[status] == "failed")
         .map(|(s, f)| (*s, f[status + 1].clone()))
         .collect();
-    let results = dir.join(RESULTS_CSV);
     write_sorted(&results, header, &rows)?;
     let mut record = c.record.clone();
     record["status"] = serde_json::json!({
@@ -214,7 +227,7 @@ pub fn merge(dir: &Path) -> Result<MergeReport> {
         "n_failed": failed.len(),
         "merged_unix_s": unix_now(),
     });
-    write_json_atomically(&dir.join(CAMPAIGN_JSON), &record)?;
+    write_json_atomically(&json, &record)?;
     Ok(MergeReport {
         shards: c.count,
         samples: c.design.len(),
@@ -245,8 +258,9 @@ pub fn status(dir: &Path) -> Result<String> {
     let (mut done, mut failed, mut first_start, mut last_row) = (0, 0, f64::INFINITY, 0.0f64);
     let mut unfinished = Vec::new();
     for f in &c.shards {
-        let (rows, _) = read_rows(&f.csv, header, &c.design)
-            .map_err(|e| anyhow!("shard {}: {e:#}", f.shard))?;
+        let rows = read_rows(&f.csv, header, &c.design)
+            .map_err(|e| anyhow!("shard {}: {e:#}", f.shard))?
+            .rows;
         let n = f.shard.samples(c.design.len()).count();
         let bad = rows.values().filter(|r| r[status_col] == "failed").count();
         let state = match &f.record {
@@ -323,7 +337,7 @@ pub fn unfinished_shards(dir: &Path) -> Result<Vec<usize>> {
     let c = read_sharded(dir)?;
     let mut out = Vec::new();
     for f in &c.shards {
-        let (rows, _) = read_rows(&f.csv, &c.settings.results_columns, &c.design)?;
+        let rows = read_rows(&f.csv, &c.settings.results_columns, &c.design)?.rows;
         if rows.len() < f.shard.samples(c.design.len()).count() {
             out.push(f.shard.index);
         }

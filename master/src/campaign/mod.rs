@@ -3,6 +3,7 @@
 //! finishes; resumable after a kill; the settings recorded in a JSON file beside it.
 
 pub mod design;
+pub mod files;
 pub mod merge;
 pub mod results_file;
 pub mod shard;
@@ -198,7 +199,18 @@ impl CampaignSettings {
     }
 }
 
-/// The differences between two JSON values, as `path: recorded X, requested Y` lines.
+/// A JSON value as text of at most 72 characters (a longer one cut, with its length).
+fn short(v: &serde_json::Value) -> String {
+    let text = v.to_string();
+    if text.chars().count() <= 72 {
+        return text;
+    }
+    let head: String = text.chars().take(56).collect();
+    format!("{head}... ({} characters)", text.chars().count())
+}
+
+/// The differences between two JSON values, as `path: recorded X, requested Y` lines, one per
+/// key (or array element) that differs, each value shown in at most 72 characters.
 pub fn json_differences(
     path: &str,
     old: &serde_json::Value,
@@ -223,13 +235,104 @@ pub fn json_differences(
                 );
             }
         }
-        (Value::Array(a), Value::Array(b)) if a.len() == b.len() => {
-            for (i, (x, y)) in a.iter().zip(b).enumerate() {
-                json_differences(&format!("{path}[{i}]"), x, y, out);
+        (Value::Array(a), Value::Array(b)) if a != b => {
+            if a.len() != b.len() {
+                out.push(format!(
+                    "{path}: recorded {} entries, requested {}",
+                    a.len(),
+                    b.len()
+                ));
+            }
+            for i in 0..a.len().max(b.len()) {
+                json_differences(
+                    &format!("{path}[{i}]"),
+                    a.get(i).unwrap_or(&Value::Null),
+                    b.get(i).unwrap_or(&Value::Null),
+                    out,
+                );
             }
         }
-        _ if old != new => out.push(format!("{path}: recorded {old}, requested {new}")),
+        _ if old != new => out.push(format!(
+            "{path}: recorded {}, requested {}",
+            short(old),
+            short(new)
+        )),
         _ => {}
+    }
+}
+
+/// The [`json_differences`] lines for a message: first the top-level keys that differ, then
+/// at most 25 of the lines, and how many more there are.
+pub fn shorten(differences: &[String]) -> Vec<String> {
+    const SHOWN: usize = 25;
+    let mut keys: Vec<&str> = differences
+        .iter()
+        .map(|d| d.split(['.', '[', ':']).next().unwrap_or(d))
+        .collect();
+    keys.dedup();
+    let mut out = vec![format!("keys that differ: {}", keys.join(", "))];
+    out.extend(differences.iter().take(SHOWN).cloned());
+    if differences.len() > SHOWN {
+        out.push(format!("... and {} more", differences.len() - SHOWN));
+    }
+    out
+}
+
+/// The most samples a campaign may have: the design and the results are held in memory (about
+/// a kilobyte per sample), and a campaign of 1e7 runs of a few seconds each is years of CPU.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Estimated memory of a campaign per sample (bytes): the design row (and the unit-cube point
+/// it is made from), the row of the results as text, and the bookkeeping of the sample.
+fn bytes_per_sample(n_inputs: usize, n_qois: usize) -> usize {
+    let row = 24 + 8 * n_inputs;
+    let fields = (n_inputs + n_qois + 3) * (24 + 24);
+    2 * row + fields + 128
+}
+
+/// The memory the machine has available (bytes): `MemAvailable` of /proc/meminfo, if known.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kib: u64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))?
+        .trim()
+        .strip_suffix("kB")?
+        .trim()
+        .parse()
+        .ok()?;
+    kib.checked_mul(1024)
+}
+
+/// Refuses a campaign of `samples` samples (of `n_inputs` inputs and `n_qois` QoIs) above
+/// [`MAX_SAMPLES`] or whose memory estimate exceeds the memory available; `what` names where
+/// the number comes from (`--samples`, or the study's key).
+pub fn check_samples(samples: usize, n_inputs: usize, n_qois: usize, what: &str) -> Result<()> {
+    check_samples_within(samples, n_inputs, n_qois, what, available_memory())
+}
+
+fn check_samples_within(
+    samples: usize,
+    n_inputs: usize,
+    n_qois: usize,
+    what: &str,
+    available: Option<u64>,
+) -> Result<()> {
+    if samples > MAX_SAMPLES {
+        bail!("{what} {samples}: a campaign has at most {MAX_SAMPLES} samples");
+    }
+    let need = samples
+        .checked_mul(bytes_per_sample(n_inputs, n_qois))
+        .map(|b| b as u64);
+    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+    match (need, available) {
+        (None, _) => bail!("{what} {samples}: the campaign's memory estimate overflows"),
+        (Some(n), Some(a)) if n > a => bail!(
+            "{what} {samples}: the campaign needs about {:.1} GiB of memory (its design and results), more than the {:.1} GiB available",
+            gib(n),
+            gib(a)
+        ),
+        _ => Ok(()),
     }
 }
 
@@ -253,6 +356,8 @@ pub struct CampaignSpec<'a> {
     pub progress: bool,
     /// Run only this shard of the design (its own results file in `shards/`).
     pub shard: Option<shard::Shard>,
+    /// Run again the samples recorded `failed` (on resume).
+    pub retry_failed: bool,
 }
 
 /// How a campaign went.
@@ -260,7 +365,8 @@ pub struct CampaignSpec<'a> {
 pub struct CampaignSummary {
     /// Samples this invocation is responsible for (the design, or the shard's share of it).
     pub n_samples: usize,
-    /// Samples already in the results file when this invocation started.
+    /// Samples already in the results file when this invocation started (the failed ones
+    /// excluded with `retry_failed`).
     pub resumed: usize,
     /// Successful runs in the final file.
     pub n_ok: usize,
@@ -338,28 +444,35 @@ fn check_settings(json: &Path, settings: &serde_json::Value) -> Result<bool> {
     let Some(old) = read_json(json)? else {
         return Ok(false);
     };
+    let Some(recorded) = old.get("settings") else {
+        bail!(
+            "{} records no campaign settings (not a campaign file of this srths?); use another output folder",
+            json.display()
+        );
+    };
     let mut diff = Vec::new();
-    json_differences("", &old["settings"], settings, &mut diff);
+    json_differences("", recorded, settings, &mut diff);
     if !diff.is_empty() {
         bail!(
             "{} holds a campaign with other settings; use another output folder, or the recorded settings. What changed:\n  {}",
             json.display(),
-            diff.join("\n  ")
+            shorten(&diff).join("\n  ")
         );
     }
     Ok(true)
 }
 
+/// Replaces the JSON file `path` atomically ([`files::write_atomically`]).
 pub(crate) fn write_json_atomically(path: &Path, value: &serde_json::Value) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    serde_json::to_writer_pretty(&mut tmp, value)?;
-    std::io::Write::write_all(&mut tmp, b"\n")?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+    files::write_atomically(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        w.write_all(b"\n")?;
+        Ok(())
+    })
 }
+
+/// The lock file of a campaign folder (taken by an unsharded campaign and by merge).
+pub const LOCK_FILE: &str = "campaign.lock";
 
 /// Runs (or resumes) a campaign in `dir`: `results.csv` and `campaign.json`. Samples already in
 /// the results file are kept when the recorded settings equal `spec.settings`; the rest run.
@@ -384,8 +497,15 @@ pub fn run_campaign(
             "status": status,
         })
     };
-    let (json, csv_path) = match spec.shard {
-        None => (dir.join(CAMPAIGN_JSON), dir.join(RESULTS_CSV)),
+    let folder = format!("campaign folder {}", dir.display());
+    // One writer per results file: the folder's lock for an unsharded campaign, the shard's
+    // for a shard (the shards of one campaign run side by side).
+    let (json, csv_path, _lock) = match spec.shard {
+        None => (
+            dir.join(CAMPAIGN_JSON),
+            dir.join(RESULTS_CSV),
+            files::Lock::take(&dir.join(LOCK_FILE), &folder)?,
+        ),
         Some(s) => {
             // A shard runs only against the campaign's settings: the first shard to start
             // records them in campaign.json, every other one (and every resume) compares.
@@ -413,9 +533,14 @@ pub fn run_campaign(
             let shards = dir.join(shard::SHARDS_DIR);
             std::fs::create_dir_all(&shards)
                 .with_context(|| format!("cannot create {}", shards.display()))?;
-            (shards.join(s.json_name()), shards.join(s.csv_name()))
+            let lock = files::Lock::take(
+                &shards.join(s.lock_name()),
+                &format!("shard {s} of {folder}"),
+            )?;
+            (shards.join(s.json_name()), shards.join(s.csv_name()), lock)
         }
     };
+    files::remove_stray_temps(&[&json, &csv_path, &results_file::digests_path(&csv_path)])?;
     if !check_settings(&json, &settings)? && csv_path.exists() {
         bail!(
             "{} exists without {}: refusing to resume a campaign of unknown settings",
@@ -435,7 +560,12 @@ pub fn run_campaign(
     };
     write_json_atomically(&json, &status(serde_json::json!({ "completed": false })))?;
 
-    let mut results = ResultsFile::open(&csv_path, &spec.settings.results_columns, &spec.design)?;
+    let mut results = ResultsFile::open(
+        &csv_path,
+        &spec.settings.results_columns,
+        &spec.design,
+        spec.retry_failed,
+    )?;
     let nominal = Excitation::new(spec.record, &spec.system.excitation_for(None))?;
     let shared = (Arc::new(nominal.accel.clone()), nominal.record_samples());
     let probes = qoi_signals(spec.system);
@@ -470,33 +600,25 @@ pub fn run_campaign(
 
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
+    // Why a worker could not build its units: not a failure of any sample, so no sample is
+    // recorded for it; the campaign stops (resumable once the cause is fixed).
+    let setup_failure: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
     let (tx, rx) = mpsc::channel::<ResultRow>();
     let workers = spec.workers.min(todo.len().max(1));
     let outcome: Result<()> = std::thread::scope(|scope| {
         for _ in 0..workers {
             let tx = tx.clone();
-            let (todo, next, stop, shared, probes) = (&todo, &next, &stop, &shared, &probes);
+            let (todo, next, stop, shared, probes, setup_failure) =
+                (&todo, &next, &stop, &shared, &probes, &setup_failure);
             scope.spawn(move || {
                 let mut factory = match backend.factory() {
-                    Ok(f) => Some(f),
+                    Ok(f) => f,
                     Err(e) => {
-                        // Without units this worker records every sample it takes as failed.
-                        let reason = format!("{e:#}");
-                        while let Some(&s) = todo.get(next.fetch_add(1, Ordering::SeqCst)) {
-                            let row = ResultRow {
-                                sample: s,
-                                inputs: spec.design[s].clone(),
-                                outcome: Outcome::Failed(reason.clone()),
-                            };
-                            if tx.send(row).is_err() {
-                                return;
-                            }
-                        }
-                        None
+                        stop.store(true, Ordering::SeqCst);
+                        let mut first = setup_failure.lock().unwrap_or_else(|p| p.into_inner());
+                        first.get_or_insert(format!("{e:#}"));
+                        return;
                     }
-                };
-                let Some(factory) = factory.as_mut() else {
-                    return;
                 };
                 while !stop.load(Ordering::SeqCst) {
                     let Some(&s) = todo.get(next.fetch_add(1, Ordering::SeqCst)) else {
@@ -536,6 +658,16 @@ pub fn run_campaign(
     });
     outcome?;
     bar.finish_and_clear();
+    if let Some(reason) = setup_failure
+        .into_inner()
+        .unwrap_or_else(|p| p.into_inner())
+    {
+        bail!(
+            "cannot build the units of a worker: {reason}\nthe campaign stopped with {} of {} samples done, no sample recorded for this; fix the cause and rerun the same command to resume",
+            results.len(),
+            mine.len()
+        );
+    }
     if results.len() != mine.len() {
         bail!("only {} of {} samples finished", results.len(), mine.len());
     }
@@ -562,4 +694,43 @@ pub fn run_campaign(
         })),
     )?;
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (issue 12, item 7): `--samples 1e12` aborted on allocation.
+    #[test]
+    fn sample_counts_beyond_the_bound_or_the_memory_are_refused() {
+        check_samples_within(200, 6, 5, "--samples", Some(1 << 30)).unwrap();
+        check_samples_within(MAX_SAMPLES, 6, 5, "--samples", None).unwrap();
+        let e = check_samples_within(MAX_SAMPLES + 1, 6, 5, "--samples", None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--samples 10000001") && e.contains("at most"),
+            "{e}"
+        );
+        let e = check_samples_within(1_000_000, 6, 5, "study.toml: samples", Some(100 << 20))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("study.toml: samples 1000000") && e.contains("GiB of memory"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn differences_are_short_lines_per_key() {
+        let old = serde_json::json!({ "a": [1, 2, 3], "b": { "c": "x".repeat(500) }, "d": 1 });
+        let new = serde_json::json!({ "a": [1, 5], "b": { "c": "y" }, "d": 1 });
+        let mut diff = Vec::new();
+        json_differences("", &old, &new, &mut diff);
+        let lines = shorten(&diff);
+        assert_eq!(lines[0], "keys that differ: a, b");
+        assert!(lines.contains(&"a: recorded 3 entries, requested 2".to_string()));
+        assert!(lines.contains(&"a[1]: recorded 2, requested 5".to_string()));
+        assert!(lines.iter().all(|l| l.len() < 160), "{lines:?}");
+    }
 }

@@ -53,6 +53,11 @@ impl Shard {
         format!("{}-of-{}.json", self.index, self.count)
     }
 
+    /// `K-of-N.lock`, the lock its writer holds.
+    pub fn lock_name(&self) -> String {
+        format!("{}-of-{}.lock", self.index, self.count)
+    }
+
     /// The shard a file name `K-of-N.json` (or `.csv`) names.
     pub fn from_file_name(name: &str) -> Option<Shard> {
         let stem = name

@@ -111,7 +111,7 @@ pub fn write_job(j: &SlurmJob) -> Result<Scripts> {
             bail!(
                 "{} holds a campaign with other settings; use another output folder. What changed:\n  {}",
                 json.display(),
-                diff.join("\n  ")
+                super::shorten(&diff).join("\n  ")
             );
         }
         if let Some(n) = old["status"]["shards"].as_u64()
