@@ -9,7 +9,7 @@
 //! Environment: SRTHS_BENCH_SAMPLES (campaign runs per measurement, default 8).
 
 use common::thread_cpu;
-use srths::campaign::{CampaignSettings, CampaignSpec, qoi_signals, run_campaign};
+use srths::campaign::{CampaignSpec, qoi_signals, run_campaign};
 use srths::excitation::Excitation;
 use srths::fmu_backend::default_fmu_dir;
 use srths::hybrid::run_hybrid;
@@ -182,17 +182,8 @@ fn campaign_seconds(session: &Session, n: usize, workers: usize) -> (f64, f64, f
             let design = srths::campaign::design::design(&c);
             let (system, backend) = (&session.system, session.backend.as_ref());
             let spec = CampaignSpec {
-                settings: CampaignSettings::new(system, &session.record, backend, &design)
-                    .expect("settings"),
-                surrogate: system.study.surrogate.clone(),
-                study_source: system.study.source.clone(),
-                system,
-                record: &session.record,
-                design,
                 workers,
-                progress: false,
-                shard: None,
-                retry_failed: false,
+                ..CampaignSpec::new(system, &session.record, backend, design).expect("settings")
             };
             let start = Instant::now();
             let (c0, s0) = (process_cpu(), host_steal());

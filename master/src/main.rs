@@ -464,12 +464,6 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
             .unwrap_or(1)
     });
     let spec = CampaignSpec {
-        settings: CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design)?,
-        surrogate: s.system.study.surrogate.clone(),
-        study_source: s.system.study.source.clone(),
-        system: &s.system,
-        record: &s.record,
-        design,
         workers,
         progress: !a.quiet,
         shard: a
@@ -478,6 +472,7 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
             .map(campaign::shard::Shard::parse)
             .transpose()?,
         retry_failed: a.retry_failed,
+        ..CampaignSpec::new(&s.system, &s.record, s.backend.as_ref(), design)?
     };
     let r = campaign::run_campaign(s.backend.as_ref(), &spec, &a.out)?;
     println!(

@@ -1,7 +1,9 @@
 //! Campaign bookkeeping end to end through the FMUs: determinism, failure isolation, and resume
 //! after SIGKILL. Needs the FMUs: `bash scripts/build-fmus` (or `$SRTHS_FMU_DIR`).
 
-use srths::campaign::{CampaignSettings, CampaignSpec, run_campaign};
+mod campaign_common;
+use campaign_common::{data_rows, spec};
+use srths::campaign::run_campaign;
 use srths::fmu_backend::default_fmu_dir;
 use srths::study::Study;
 use srths::{BackendKind, Session};
@@ -24,21 +26,6 @@ fn session(seed: u64) -> Session {
 
 fn design(s: &Session) -> Vec<Vec<f64>> {
     srths::campaign::design::design(s.system.study.campaign.as_ref().unwrap())
-}
-
-fn spec(s: &Session, design: Vec<Vec<f64>>, workers: usize) -> CampaignSpec<'_> {
-    CampaignSpec {
-        settings: CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design).unwrap(),
-        surrogate: s.system.study.surrogate.clone(),
-        study_source: s.system.study.source.clone(),
-        system: &s.system,
-        record: &s.record,
-        design,
-        workers,
-        progress: false,
-        shard: None,
-        retry_failed: false,
-    }
 }
 
 fn rows(path: &Path) -> Vec<csv::StringRecord> {
@@ -116,12 +103,6 @@ fn srths(args: &[&str], out: &Path) -> Command {
         .stdout(Stdio::null())
         .stderr(Stdio::null());
     c
-}
-
-fn data_rows(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|t| t.matches('\n').count().saturating_sub(1))
-        .unwrap_or(0)
 }
 
 #[test]

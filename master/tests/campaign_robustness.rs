@@ -7,8 +7,10 @@
 //! temporary file survives; finished files keep the mode they had while running. Needs the
 //! FMUs: `bash scripts/build-fmus` (or `$SRTHS_FMU_DIR`).
 
+mod campaign_common;
+use campaign_common::{Env, data_rows, fails, ok};
 use srths::backend::{Backend, UnitFactory};
-use srths::campaign::{CampaignSettings, CampaignSpec, run_campaign};
+use srths::campaign::{CampaignSpec, run_campaign};
 use srths::fmu_backend::default_fmu_dir;
 use srths::importer::ModelDescription;
 use srths::study::Study;
@@ -16,8 +18,8 @@ use srths::substructure::Substructure;
 use srths::system::Assignment;
 use srths::{BackendKind, Session};
 use std::os::unix::fs::PermissionsExt;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::Stdio;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
@@ -47,16 +49,8 @@ fn session() -> Session {
 fn spec(s: &Session, workers: usize, retry_failed: bool) -> CampaignSpec<'_> {
     let design = srths::campaign::design::design(s.system.study.campaign.as_ref().unwrap());
     CampaignSpec {
-        settings: CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design).unwrap(),
-        surrogate: s.system.study.surrogate.clone(),
-        study_source: s.system.study.source.clone(),
-        system: &s.system,
-        record: &s.record,
-        design,
-        workers,
-        progress: false,
-        shard: None,
         retry_failed,
+        ..campaign_common::spec(s, design, workers)
     }
 }
 
@@ -106,13 +100,6 @@ impl Backend for Faulty<'_> {
             failing_builds: self.failing_builds,
         }))
     }
-}
-
-/// Complete data rows of a results file (0 if it does not exist).
-fn data_rows(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|t| t.matches('\n').count().saturating_sub(1))
-        .unwrap_or(0)
 }
 
 /// Regression (item 4): with the temporary folder full every sample was recorded `failed`,
@@ -185,67 +172,6 @@ fn retry_failed_reruns_the_failed_rows() {
     }
 }
 
-/// A test's folder, with a private temporary folder for the FMUs' unpack folders.
-struct Env {
-    dir: tempfile::TempDir,
-}
-
-impl Env {
-    fn new() -> Env {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir(dir.path().join("tmp")).unwrap();
-        Env { dir }
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.dir.path().join(name)
-    }
-
-    /// `srths ARGS` (stdout and stderr piped).
-    fn srths(&self, args: &[&str]) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_srths"));
-        c.args(args)
-            .env("TMPDIR", self.path("tmp"))
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped());
-        c
-    }
-
-    /// `srths campaign ARGS --out OUT --fmu-dir FMUS`.
-    fn campaign(&self, args: &[&str], out: &Path) -> Command {
-        let mut c = self.srths(&[&["campaign"], args].concat());
-        c.arg("--out")
-            .arg(out)
-            .arg("--fmu-dir")
-            .arg(default_fmu_dir());
-        c
-    }
-}
-
-fn describe(o: &Output) -> String {
-    format!(
-        "{}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-/// Runs `c`, which must succeed; its stdout.
-fn ok(c: &mut Command) -> String {
-    let o = c.output().unwrap();
-    assert!(o.status.success(), "{c:?} failed: {}", describe(&o));
-    String::from_utf8(o.stdout).unwrap()
-}
-
-/// Runs `c`, which must fail with exit code 1 (an error, not a crash); its stderr.
-fn fails(c: &mut Command) -> String {
-    let o = c.output().unwrap();
-    assert_eq!(o.status.code(), Some(1), "{c:?}: {}", describe(&o));
-    String::from_utf8(o.stderr).unwrap()
-}
-
 /// Regression (item 5): two campaigns into one folder overwrote each other and both reported
 /// success. The second is now refused, naming the pid of the first; the first appends its rows
 /// with O_APPEND.
@@ -265,7 +191,7 @@ fn a_second_writer_is_refused_naming_the_first_ones_pid() {
         "--quiet",
     ];
     let mut first = env
-        .campaign(&args, &out)
+        .campaign_built(&args, &out)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -295,7 +221,7 @@ fn a_second_writer_is_refused_naming_the_first_ones_pid() {
         .unwrap();
     assert_ne!(flags & libc::O_APPEND as u32, 0, "{info}");
 
-    let e = fails(&mut env.campaign(&args, &out));
+    let e = fails(&mut env.campaign_built(&args, &out));
     first.kill().unwrap();
     first.wait().unwrap();
     assert!(
@@ -305,7 +231,7 @@ fn a_second_writer_is_refused_naming_the_first_ones_pid() {
     // A shard of it is refused in the same way only for the same shard.
     let shard = ["--shard", "0/2"];
     let mut a = env
-        .campaign(&[&args[..], &shard].concat(), &env.path("s"))
+        .campaign_built(&[&args[..], &shard].concat(), &env.path("s"))
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -316,7 +242,7 @@ fn a_second_writer_is_refused_naming_the_first_ones_pid() {
         assert!(start.elapsed() < Duration::from_secs(120), "no progress");
         std::thread::sleep(Duration::from_millis(5));
     }
-    let e = fails(&mut env.campaign(&[&args[..], &shard].concat(), &env.path("s")));
+    let e = fails(&mut env.campaign_built(&[&args[..], &shard].concat(), &env.path("s")));
     let pid = a.id();
     a.kill().unwrap();
     a.wait().unwrap();
@@ -387,14 +313,14 @@ const EDITS: [Edit; 6] = [
 fn a_resume_refuses_edited_or_invalid_rows_naming_the_line() {
     let env = Env::new();
     let out = env.path("c");
-    ok(&mut env.campaign(&TINY, &out));
+    ok(&mut env.campaign_built(&TINY, &out));
     let csv = out.join("results.csv");
     let good = std::fs::read_to_string(&csv).unwrap();
     for e in &EDITS {
         let bad = (e.edit)(&good);
         assert_ne!(bad, good, "{}", e.what);
         std::fs::write(&csv, &bad).unwrap();
-        let err = fails(&mut env.campaign(&TINY, &out));
+        let err = fails(&mut env.campaign_built(&TINY, &out));
         for s in e.says {
             assert!(err.contains(s), "{}: {s:?} not in {err}", e.what);
         }
@@ -402,13 +328,13 @@ fn a_resume_refuses_edited_or_invalid_rows_naming_the_line() {
         assert_eq!(std::fs::read_to_string(&csv).unwrap(), bad, "{}", e.what);
     }
     std::fs::write(&csv, &good).unwrap();
-    ok(&mut env.campaign(&TINY, &out));
+    ok(&mut env.campaign_built(&TINY, &out));
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), good);
 
     // A shard's edited row is refused by merge and status, naming the shard's file and line.
     let sharded = env.path("sharded");
     for k in 0..3 {
-        ok(&mut env.campaign(
+        ok(&mut env.campaign_built(
             &[&TINY[..], &["--shard", &format!("{k}/3")]].concat(),
             &sharded,
         ));
@@ -441,7 +367,7 @@ fn a_resume_refuses_edited_or_invalid_rows_naming_the_line() {
 fn absurd_sample_counts_are_refused_naming_samples() {
     let env = Env::new();
     for n in ["1000000000000", &u64::MAX.to_string()] {
-        let e = fails(&mut env.campaign(&["--samples", n, "--quiet"], &env.path("c")));
+        let e = fails(&mut env.campaign_built(&["--samples", n, "--quiet"], &env.path("c")));
         assert!(e.contains("--samples") && e.contains(n), "{e}");
         assert!(
             !env.path("c").exists(),
@@ -449,7 +375,7 @@ fn absurd_sample_counts_are_refused_naming_samples() {
         );
     }
     let o = env
-        .campaign(&["--samples", "1e12"], &env.path("c"))
+        .campaign_built(&["--samples", "1e12"], &env.path("c"))
         .output()
         .unwrap();
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--samples"));
@@ -462,7 +388,7 @@ fn absurd_sample_counts_are_refused_naming_samples() {
         text.replace("samples = 200\n", "samples = 1000000000000\n"),
     )
     .unwrap();
-    let e = fails(&mut env.campaign(&["--study", study.to_str().unwrap()], &env.path("c")));
+    let e = fails(&mut env.campaign_built(&["--study", study.to_str().unwrap()], &env.path("c")));
     assert!(
         e.contains("huge.toml") && e.contains("samples") && e.contains("1000000000000"),
         "{e}"
@@ -484,7 +410,7 @@ fn a_non_finite_qoi_is_not_a_success() {
     );
     assert!(e.contains("not finite"), "{e}");
     let out = env.path("c");
-    let o = ok(&mut env.campaign(
+    let o = ok(&mut env.campaign_built(
         &[&TINY[..], &["--intensity", "1e300", "--workers", "1"]].concat(),
         &out,
     ));
@@ -505,10 +431,10 @@ fn a_non_finite_qoi_is_not_a_success() {
 fn a_resume_refusal_lists_the_keys_that_differ() {
     let env = Env::new();
     let out = env.path("c");
-    ok(&mut env.campaign(&TINY, &out));
+    ok(&mut env.campaign_built(&TINY, &out));
     let other = Path::new(env!("CARGO_MANIFEST_DIR")).join("../studies/intensity-vmax.toml");
     let args = [&TINY[..], &["--study", other.to_str().unwrap()]].concat();
-    let e = fails(&mut env.campaign(&args, &out));
+    let e = fails(&mut env.campaign_built(&args, &out));
     assert!(e.contains("other settings"), "{e}");
     let keys = e
         .lines()
@@ -534,9 +460,9 @@ fn a_resume_refusal_lists_the_keys_that_differ() {
     // The same for a shard of another study, refused by merge.
     let (a, b) = (env.path("a"), env.path("b"));
     for k in 0..2 {
-        ok(&mut env.campaign(&[&TINY[..], &["--shard", &format!("{k}/2")]].concat(), &a));
+        ok(&mut env.campaign_built(&[&TINY[..], &["--shard", &format!("{k}/2")]].concat(), &a));
     }
-    ok(&mut env.campaign(&[&args[..], &["--shard", "1/2"]].concat(), &b));
+    ok(&mut env.campaign_built(&[&args[..], &["--shard", "1/2"]].concat(), &b));
     for ext in ["csv", "json", "sha256"] {
         let name = format!("shards/1-of-2.{ext}");
         let _ = std::fs::copy(b.join(&name), a.join(&name));
@@ -581,7 +507,7 @@ fn no_stray_temporary_files_and_finished_files_keep_their_mode() {
     for f in [".campaign.json.4242.tmp", ".results.csv.4242.tmp"] {
         std::fs::write(out.join(f), "{").unwrap();
     }
-    ok(&mut env.campaign(&TINY, &out));
+    ok(&mut env.campaign_built(&TINY, &out));
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -602,7 +528,7 @@ fn no_stray_temporary_files_and_finished_files_keep_their_mode() {
     // The same for shards and their merge.
     let sharded = env.path("s");
     for k in 0..2 {
-        ok(&mut env.campaign(
+        ok(&mut env.campaign_built(
             &[&TINY[..], &["--shard", &format!("{k}/2")]].concat(),
             &sharded,
         ));

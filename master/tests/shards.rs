@@ -6,11 +6,13 @@
 //! settings before it runs anything. Needs the FMUs: `bash scripts/build-fmus` (or
 //! `$SRTHS_FMU_DIR`).
 
+mod campaign_common;
+use campaign_common::{Env, data_rows, fails, ok};
 use srths::fmu_backend::default_fmu_dir;
 use std::io::Write;
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// A tiny campaign: 9 samples of 1 s of the record (+ 0.1 s of tail).
@@ -38,45 +40,7 @@ const KILLABLE: [&str; 9] = [
     "--quiet",
 ];
 
-/// A test's folder, with a private temporary folder for the FMUs' unpack folders (a killed
-/// process leaves its own behind).
-struct Env {
-    dir: tempfile::TempDir,
-}
-
 impl Env {
-    fn new() -> Env {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir(dir.path().join("tmp")).unwrap();
-        Env { dir }
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.dir.path().join(name)
-    }
-
-    /// `srths ARGS` (stdout and stderr piped).
-    fn srths(&self, args: &[&str]) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_srths"));
-        c.args(args)
-            .env("TMPDIR", self.path("tmp"))
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped());
-        c
-    }
-
-    /// `srths campaign ARGS --out OUT --fmu-dir FMUS`.
-    fn campaign(&self, args: &[&str], out: &Path, fmus: &Path) -> Command {
-        let mut c = self.srths(&["campaign"]);
-        c.args(args)
-            .arg("--out")
-            .arg(out)
-            .arg("--fmu-dir")
-            .arg(fmus);
-        c
-    }
-
     /// A shard `K/N` of the campaign `args` in `out` with the built FMUs, on one worker.
     fn shard(&self, args: &[&str], shard: &str, out: &Path) -> Command {
         let mut c = self.campaign(args, out, &default_fmu_dir());
@@ -97,40 +61,6 @@ impl Env {
         c.arg(out);
         c
     }
-}
-
-fn describe(o: &Output) -> String {
-    format!(
-        "{}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-/// Runs `c`, which must succeed; its stdout.
-fn ok(c: &mut Command) -> String {
-    let o = c.output().unwrap();
-    assert!(
-        o.status.success(),
-        "{c:?} failed (these tests need the FMUs: run `bash scripts/build-fmus` first): {}",
-        describe(&o)
-    );
-    String::from_utf8(o.stdout).unwrap()
-}
-
-/// Runs `c`, which must fail with exit code 1; its stderr.
-fn fails(c: &mut Command) -> String {
-    let o = c.output().unwrap();
-    assert_eq!(o.status.code(), Some(1), "{c:?}: {}", describe(&o));
-    String::from_utf8(o.stderr).unwrap()
-}
-
-/// Complete data rows of a results file (0 if it does not exist).
-fn data_rows(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|t| t.matches('\n').count().saturating_sub(1))
-        .unwrap_or(0)
 }
 
 fn read_json(path: &Path) -> serde_json::Value {

@@ -360,6 +360,31 @@ pub struct CampaignSpec<'a> {
     pub retry_failed: bool,
 }
 
+impl<'a> CampaignSpec<'a> {
+    /// The unsharded campaign of `system` over `design` (its settings, with the FMU digests of
+    /// `backend`), on one worker, without a progress bar or retries; set the other fields for
+    /// more.
+    pub fn new(
+        system: &'a System,
+        record: &'a Record,
+        backend: &dyn Backend,
+        design: Vec<Vec<f64>>,
+    ) -> Result<CampaignSpec<'a>> {
+        Ok(CampaignSpec {
+            settings: CampaignSettings::new(system, record, backend, &design)?,
+            surrogate: system.study.surrogate.clone(),
+            study_source: system.study.source.clone(),
+            system,
+            record,
+            design,
+            workers: 1,
+            progress: false,
+            shard: None,
+            retry_failed: false,
+        })
+    }
+}
+
 /// How a campaign went.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CampaignSummary {
