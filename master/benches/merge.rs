@@ -42,7 +42,7 @@ fn main() {
     // The unsharded file, written row by row as a campaign writes it, then finalized.
     let t = Instant::now();
     let whole = dir.path().join("whole.csv");
-    let mut f = ResultsFile::open(&whole, header, &design, false).unwrap();
+    let mut f = ResultsFile::open(&whole, header, &design, false, false).unwrap();
     for k in 0..SAMPLES {
         f.append(&row(k)).unwrap();
     }
@@ -62,7 +62,8 @@ fn main() {
             count: SHARDS,
         };
         let folder = camp.join(SHARDS_DIR);
-        let mut f = ResultsFile::open(&folder.join(sh.csv_name()), header, &design, false).unwrap();
+        let mut f =
+            ResultsFile::open(&folder.join(sh.csv_name()), header, &design, false, false).unwrap();
         for k in sh.samples(SAMPLES) {
             f.append(&row(k)).unwrap();
         }

@@ -331,6 +331,30 @@ fn a_resume_refuses_edited_or_invalid_rows_naming_the_line() {
     ok(&mut env.campaign_built(&TINY, &out));
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), good);
 
+    // Without its digests file the rows cannot be checked: refused, naming the file...
+    let digests = out.join("results.sha256");
+    let kept = std::fs::read(&digests).unwrap();
+    std::fs::remove_file(&digests).unwrap();
+    let e = fails(&mut env.campaign_built(&TINY, &out));
+    assert!(e.contains("results.sha256") && e.contains("missing"), "{e}");
+    // ...unless the campaign is one of srths before row digests (its campaign.json does not
+    // record them): read with a warning, and given its digests.
+    let json = out.join("campaign.json");
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    record
+        .as_object_mut()
+        .unwrap()
+        .remove("row_digests")
+        .unwrap();
+    std::fs::write(&json, serde_json::to_string_pretty(&record).unwrap()).unwrap();
+    let o = env.campaign_built(&TINY, &out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let warning = String::from_utf8_lossy(&o.stderr);
+    assert!(warning.contains("has no row digests"), "{warning}");
+    assert_eq!(std::fs::read(&digests).unwrap(), kept);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), good);
+
     // A shard's edited row is refused by merge and status, naming the shard's file and line.
     let sharded = env.path("sharded");
     for k in 0..3 {

@@ -24,6 +24,13 @@ struct ShardFiles {
     record: Option<serde_json::Value>,
 }
 
+impl ShardFiles {
+    /// True when the shard's record says its results have row digests.
+    fn keeps_digests(&self) -> bool {
+        self.record.as_ref().is_some_and(super::keeps_row_digests)
+    }
+}
+
 /// A sharded campaign folder, read.
 struct Sharded {
     record: serde_json::Value,
@@ -178,7 +185,7 @@ pub fn merge(dir: &Path) -> Result<MergeReport> {
     let mut rows: BTreeMap<usize, Vec<String>> = BTreeMap::new();
     let mut missing: Vec<String> = Vec::new();
     for f in &c.shards {
-        let shard_rows = read_rows(&f.csv, header, &c.design)?.rows;
+        let shard_rows = read_rows(&f.csv, header, &c.design, f.keeps_digests())?.rows;
         if let Some(s) = shard_rows.keys().find(|s| !f.shard.owns(**s)) {
             bail!(
                 "{}: sample {s} does not belong to shard {}",
@@ -220,6 +227,7 @@ pub fn merge(dir: &Path) -> Result<MergeReport> {
         .collect();
     write_sorted(&results, header, &rows)?;
     let mut record = c.record.clone();
+    record[super::ROW_DIGESTS] = serde_json::json!(true);
     record["status"] = serde_json::json!({
         "completed": true,
         "shards": c.count,
@@ -258,7 +266,7 @@ pub fn status(dir: &Path) -> Result<String> {
     let (mut done, mut failed, mut first_start, mut last_row) = (0, 0, f64::INFINITY, 0.0f64);
     let mut unfinished = Vec::new();
     for f in &c.shards {
-        let rows = read_rows(&f.csv, header, &c.design)
+        let rows = read_rows(&f.csv, header, &c.design, f.keeps_digests())
             .map_err(|e| anyhow!("shard {}: {e:#}", f.shard))?
             .rows;
         let n = f.shard.samples(c.design.len()).count();
@@ -337,7 +345,13 @@ pub fn unfinished_shards(dir: &Path) -> Result<Vec<usize>> {
     let c = read_sharded(dir)?;
     let mut out = Vec::new();
     for f in &c.shards {
-        let rows = read_rows(&f.csv, &c.settings.results_columns, &c.design)?.rows;
+        let rows = read_rows(
+            &f.csv,
+            &c.settings.results_columns,
+            &c.design,
+            f.keeps_digests(),
+        )?
+        .rows;
         if rows.len() < f.shard.samples(c.design.len()).count() {
             out.push(f.shard.index);
         }

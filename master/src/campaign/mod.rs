@@ -496,6 +496,14 @@ pub(crate) fn write_json_atomically(path: &Path, value: &serde_json::Value) -> R
     })
 }
 
+/// The key of a campaign.json (or a shard's JSON) that says its results file has row digests.
+pub const ROW_DIGESTS: &str = "row_digests";
+
+/// True when the campaign record `record` says its results have row digests.
+pub fn keeps_row_digests(record: &serde_json::Value) -> bool {
+    record[ROW_DIGESTS] == true
+}
+
 /// The lock file of a campaign folder (taken by an unsharded campaign and by merge).
 pub const LOCK_FILE: &str = "campaign.lock";
 
@@ -520,6 +528,9 @@ pub fn run_campaign(
             "settings": settings,
             "surrogate": spec.surrogate,
             "status": status,
+            // The results file has row digests beside it (a missing digests file is then an
+            // error, not a file of srths before them).
+            ROW_DIGESTS: true,
         })
     };
     let folder = format!("campaign folder {}", dir.display());
@@ -573,9 +584,12 @@ pub fn run_campaign(
             json.display()
         );
     }
-    let started = read_json(&json)?
+    let old = read_json(&json)?;
+    let started = old
+        .as_ref()
         .and_then(|v| v["status"]["started_unix_s"].as_f64())
         .unwrap_or_else(shard::unix_now);
+    let digests_required = old.as_ref().is_some_and(keeps_row_digests);
     let status = |mut s: serde_json::Value| {
         s["started_unix_s"] = serde_json::json!(started);
         if let Some(sh) = spec.shard {
@@ -589,6 +603,7 @@ pub fn run_campaign(
         &csv_path,
         &spec.settings.results_columns,
         &spec.design,
+        digests_required,
         spec.retry_failed,
     )?;
     let nominal = Excitation::new(spec.record, &spec.system.excitation_for(None))?;

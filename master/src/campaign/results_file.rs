@@ -149,9 +149,15 @@ pub struct RowsRead {
 /// merge to merge), naming the line: the header; the number of fields; the sample index (in
 /// the design, once); the inputs (those of the design, as text); the status (`ok` with finite
 /// QoIs and no error, or `failed` without QoIs); and, when the file has its row digests
-/// ([`digests_path`]), the row's digest. A results file without digests (written by srths
-/// before them) is read with a warning.
-pub fn read_rows(path: &Path, header: &[String], design: &[Vec<f64>]) -> Result<RowsRead> {
+/// ([`digests_path`]), the row's digest. Without its digests file, a results file is refused
+/// when `digests_required` (its campaign recorded them), else read with a warning (a file of
+/// srths before row digests).
+pub fn read_rows(
+    path: &Path,
+    header: &[String],
+    design: &[Vec<f64>],
+    digests_required: bool,
+) -> Result<RowsRead> {
     let n_inputs = design.first().map(Vec::len).unwrap_or(0);
     let n_qois = header.len().saturating_sub(3 + n_inputs);
     let name = path.display();
@@ -259,6 +265,12 @@ pub fn read_rows(path: &Path, header: &[String], design: &[Vec<f64>]) -> Result<
             }
         }
     }
+    if digests.is_none() && !rows.is_empty() && digests_required {
+        bail!(
+            "results {name}: its row digests {} are missing, so its rows cannot be checked for edits; restore the file, or move the results away to run the campaign afresh",
+            digests_file.display()
+        );
+    }
     if digests.is_none() && !rows.is_empty() {
         log::warn!(
             "results {name} has no row digests ({} is missing: written by an older srths?): its rows are checked, but edits made to them cannot be detected",
@@ -299,21 +311,23 @@ fn open_append(path: &Path, len: u64) -> Result<File> {
 impl ResultsFile {
     /// Opens `path` for a campaign of `design.len()` samples with the columns `header`. A
     /// missing or empty file is started with the header. An existing one is read and checked
-    /// ([`read_rows`]): a last line without its newline (a write torn by a kill) is cut off;
-    /// every complete row must pass, else the campaign refuses to resume. With `retry_failed`
-    /// the rows of status `failed` are dropped first, so that their samples run again.
+    /// ([`read_rows`], its digests file required with `digests_required`): a last line without
+    /// its newline (a write torn by a kill) is cut off; every complete row must pass, else the
+    /// campaign refuses to resume. With `retry_failed` the rows of status `failed` are dropped
+    /// first, so that their samples run again.
     pub fn open(
         path: &Path,
         header: &[String],
         design: &[Vec<f64>],
+        digests_required: bool,
         retry_failed: bool,
     ) -> Result<ResultsFile> {
-        let mut read = read_rows(path, header, design)?;
+        let mut read = read_rows(path, header, design, digests_required)?;
         let status = header.len() - 2;
         if retry_failed && read.rows.values().any(|f| f[status] == "failed") {
             read.rows.retain(|_, f| f[status] != "failed");
             write_sorted(path, header, &read.rows)?;
-            return ResultsFile::open(path, header, design, false);
+            return ResultsFile::open(path, header, design, digests_required, false);
         }
         let mut file = open_append(path, read.csv_len as u64)?;
         if read.csv_len == 0 {
@@ -447,7 +461,7 @@ mod tests {
         let h = paper_header();
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("results.csv");
-        let mut f = ResultsFile::open(&p, &h, &d, false).unwrap();
+        let mut f = ResultsFile::open(&p, &h, &d, false, false).unwrap();
         f.append(&row(3, &d)).unwrap();
         f.append(&row(1, &d)).unwrap();
         drop(f);
@@ -457,7 +471,7 @@ mod tests {
         text.push_str(std::str::from_utf8(&full[..full.len() / 2]).unwrap());
         std::fs::write(&p, &text).unwrap();
 
-        let mut f = ResultsFile::open(&p, &h, &d, false).unwrap();
+        let mut f = ResultsFile::open(&p, &h, &d, false, false).unwrap();
         assert_eq!(f.finished().collect::<Vec<_>>(), vec![1, 3]);
         f.append(&row(2, &d)).unwrap();
         f.append(&row(0, &d)).unwrap();
@@ -465,7 +479,7 @@ mod tests {
 
         // The same rows written in order, uninterrupted.
         let q = dir.path().join("reference.csv");
-        let mut g = ResultsFile::open(&q, &h, &d, false).unwrap();
+        let mut g = ResultsFile::open(&q, &h, &d, false, false).unwrap();
         for s in 0..4 {
             g.append(&row(s, &d)).unwrap();
         }
@@ -482,7 +496,10 @@ mod tests {
         assert_eq!(&recs[2][13], "fmi2DoStep failed:  \"bad\", value");
         assert_eq!(recs[1][3].parse::<f64>().unwrap(), 1000.0 / 3.0);
         // Finished rows survive a resume of the completed file.
-        assert_eq!(ResultsFile::open(&p, &h, &d, false).unwrap().len(), 4);
+        assert_eq!(
+            ResultsFile::open(&p, &h, &d, false, false).unwrap().len(),
+            4
+        );
     }
 
     #[test]
@@ -491,23 +508,23 @@ mod tests {
         let h = paper_header();
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("results.csv");
-        let mut f = ResultsFile::open(&p, &h, &d, false).unwrap();
+        let mut f = ResultsFile::open(&p, &h, &d, false, false).unwrap();
         f.append(&row(1, &d)).unwrap();
         drop(f);
         let mut other = d.clone();
         other[1][0] += 1e-9;
-        let e = ResultsFile::open(&p, &h, &other, false)
+        let e = ResultsFile::open(&p, &h, &other, false, false)
             .err()
             .unwrap()
             .to_string();
         assert!(e.contains("line 2") && e.contains("sample 1"), "{e}");
-        let e = ResultsFile::open(&p, &h, &d[..1], false)
+        let e = ResultsFile::open(&p, &h, &d[..1], false, false)
             .err()
             .unwrap()
             .to_string();
         assert!(e.contains("outside"), "{e}");
         std::fs::write(&p, "a,b\n").unwrap();
-        let e = ResultsFile::open(&p, &h, &d, false)
+        let e = ResultsFile::open(&p, &h, &d, false, false)
             .err()
             .unwrap()
             .to_string();
