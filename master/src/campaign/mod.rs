@@ -646,7 +646,9 @@ pub fn run_campaign(
     let (tx, rx) = mpsc::channel::<ResultRow>();
     let workers = spec.workers.min(todo.len().max(1));
     let outcome: Result<()> = std::thread::scope(|scope| {
-        for _ in 0..workers {
+        // Nothing to run (a finished campaign resumed): no worker, no units to build.
+        let spawned = if todo.is_empty() { 0 } else { workers };
+        for _ in 0..spawned {
             let tx = tx.clone();
             let (todo, next, stop, shared, probes, setup_failure) =
                 (&todo, &next, &stop, &shared, &probes, &setup_failure);

@@ -73,6 +73,7 @@ impl ResultRow {
 /// Encodes one CSV line (with its newline).
 fn encode_line(fields: &[String]) -> Result<Vec<u8>> {
     let mut w = csv::WriterBuilder::new()
+        .buffer_capacity(256)
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
     w.write_record(fields)?;
@@ -88,10 +89,7 @@ pub fn digests_path(csv: &Path) -> PathBuf {
 
 /// SHA-256 (hex) of an encoded CSV line.
 fn line_digest(line: &[u8]) -> String {
-    Sha256::digest(line)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    format!("{:x}", Sha256::digest(line))
 }
 
 /// The digests line of a row.
@@ -190,10 +188,15 @@ pub fn read_rows(
                 super::shorten(&diff).join("\n  ")
             );
         }
-        for (i, record) in reader.records().enumerate() {
-            let line = i + 2;
+        let mut record = csv::StringRecord::new();
+        for line in 2.. {
             let at = || format!("results {name}, line {line}");
-            let record = record.with_context(at)?;
+            // The row's bytes as in the file (the line its digest was made of).
+            let start = reader.position().byte() as usize;
+            if !reader.read_record(&mut record).with_context(at)? {
+                break;
+            }
+            let raw = &existing[start..reader.position().byte() as usize];
             let fields: Vec<String> = record.iter().map(String::from).collect();
             if fields.len() != header.len() {
                 bail!("{}: {} fields", at(), fields.len());
@@ -253,7 +256,7 @@ pub fn read_rows(
                         "{}: sample {sample} has no digest in {dname}: srths did not write this row; delete it to run the sample again",
                         at()
                     ),
-                    Some(want) if *want != line_digest(&encode_line(&fields)?) => bail!(
+                    Some(want) if *want != line_digest(raw) => bail!(
                         "{}: sample {sample} was edited after srths wrote it (its SHA-256 is not the one in {dname}); restore the row, or delete it to run the sample again",
                         at()
                     ),
@@ -412,14 +415,20 @@ pub fn write_sorted(
     header: &[String],
     rows: &BTreeMap<usize, Vec<String>>,
 ) -> Result<()> {
+    let mut digests = String::new();
     write_atomically(path, |w| {
         w.write_all(&encode_line(header)?)?;
-        for fields in rows.values() {
-            w.write_all(&encode_line(fields)?)?;
+        for (s, fields) in rows {
+            let line = encode_line(fields)?;
+            w.write_all(&line)?;
+            digests += &digest_line(*s, &line);
         }
         Ok(())
     })?;
-    write_digests(&digests_path(path), rows)
+    write_atomically(
+        &digests_path(path),
+        |w| Ok(w.write_all(digests.as_bytes())?),
+    )
 }
 
 #[cfg(test)]
