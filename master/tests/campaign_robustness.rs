@@ -140,6 +140,14 @@ fn a_setup_failure_stops_the_campaign_and_records_nothing() {
     // With the units back, the resume runs the rest: all of them succeed.
     let r = run_campaign(s.backend.as_ref(), &spec(&s, 2, false), dir.path()).unwrap();
     assert_eq!((r.n_ok, r.n_failed), (4, 0));
+    // A finished campaign resumed has nothing to run and builds no units.
+    let faulty = Faulty {
+        inner: s.backend.as_ref(),
+        no_factories: AtomicUsize::new(usize::MAX),
+        failing_builds: &NONE,
+    };
+    let r = run_campaign(&faulty, &spec(&s, 2, false), dir.path()).unwrap();
+    assert_eq!((r.resumed, r.n_ok), (4, 4));
 }
 
 /// Item 4: `--retry-failed` reruns the rows recorded `failed`; the result is the file of a
