@@ -183,8 +183,39 @@ fn null_argument(function: &str, what: &str) -> FmiError {
     FmiError::error(format!("{function}: {what} is NULL"))
 }
 
-/// A slice from a C array; `n == 0` gives an empty slice whatever the pointer, NULL with
-/// `n > 0` is an error naming the argument.
+/// Checks that a C array of `n` elements of `T` at `p` can be a Rust slice: not NULL, aligned
+/// for `T`, and at most `isize::MAX` bytes in all (a longer "array" cannot exist in the host's
+/// memory, and forming a slice of it would be undefined behaviour). The error names the argument
+/// and the length.
+fn check_array<T>(p: *const T, n: usize, what: &str, function: &str) -> Result<(), FmiError> {
+    if p.is_null() {
+        return Err(null_argument(function, what));
+    }
+    if !p.is_aligned() {
+        return Err(misaligned(function, what, std::mem::align_of::<T>()));
+    }
+    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(too_long(function, what, n, std::mem::size_of::<T>()));
+    }
+    Ok(())
+}
+
+#[cold]
+fn misaligned(function: &str, what: &str, align: usize) -> FmiError {
+    FmiError::error(format!(
+        "{function}: {what} is not aligned to {align} bytes, as its C type requires"
+    ))
+}
+
+#[cold]
+fn too_long(function: &str, what: &str, n: usize, size: usize) -> FmiError {
+    FmiError::error(format!(
+        "{function}: {what} cannot hold {n} elements of {size} bytes (more than isize::MAX bytes in all)"
+    ))
+}
+
+/// A slice from a C array; `n == 0` gives an empty slice whatever the pointer; otherwise the
+/// array must pass [`check_array`].
 unsafe fn slice<'a, T>(
     p: *const T,
     n: usize,
@@ -192,14 +223,15 @@ unsafe fn slice<'a, T>(
     function: &str,
 ) -> Result<&'a [T], FmiError> {
     if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(null_argument(function, what))
-    } else {
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
+        return Ok(&[]);
     }
+    check_array(p, n, what, function)?;
+    // SAFETY: p is non-NULL and aligned, n elements are at most isize::MAX bytes, and the host
+    // promises (FMI 2.0) that p points at n valid elements for the duration of the call.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
+/// The mutable form of [`slice`].
 unsafe fn slice_mut<'a, T>(
     p: *mut T,
     n: usize,
@@ -207,12 +239,11 @@ unsafe fn slice_mut<'a, T>(
     function: &str,
 ) -> Result<&'a mut [T], FmiError> {
     if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(null_argument(function, what))
-    } else {
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+        return Ok(&mut []);
     }
+    check_array(p, n, what, function)?;
+    // SAFETY: as in `slice`; the host's array is not aliased during the call.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
 unsafe fn c_str<'a>(p: *const c_char, what: &str, function: &str) -> Result<&'a str, FmiError> {

@@ -387,3 +387,59 @@ fn outputs_follow_the_exact_lag() {
     let s = unsafe { abi::get_real_status::<Lag>(host.c, 2, &mut last) };
     assert_eq!((s, last), (OK, t));
 }
+
+/// Issue 12, item 12: an array length whose byte size exceeds isize::MAX (the largest slice
+/// Rust can form) is refused with fmi2Error before any slice is made; the instance stays usable.
+#[test]
+fn an_array_beyond_isize_max_bytes_is_refused() {
+    let host = Host::new();
+    host.init();
+    let vr = Y.vr;
+    let mut x = 0.0f64;
+    let mut i: c_int = 0;
+    let (px, pi) = (&raw mut x, &raw mut i);
+    // vr holds u32 (4 bytes): 2^61 of them are 2^63 bytes, one more than isize::MAX.
+    let n = isize::MAX as usize / 4 + 1;
+    let calls: [(&str, &dyn Fn() -> c_int); 4] = [
+        ("fmi2GetReal", &|| unsafe {
+            abi::get_real::<Lag>(host.c, &vr, n, px)
+        }),
+        ("fmi2SetReal", &|| unsafe {
+            abi::set_real::<Lag>(host.c, &U.vr, n, px)
+        }),
+        ("fmi2GetInteger", &|| unsafe {
+            abi::get_integer::<Lag>(host.c, &STEPS.vr, n, pi)
+        }),
+        ("fmi2SetBoolean", &|| unsafe {
+            abi::set_boolean::<Lag>(host.c, &HOLD.vr, n, pi)
+        }),
+    ];
+    for (function, call) in calls {
+        assert_eq!(call(), ERROR, "{function}");
+        let log = host.log();
+        let text = assert_one_error(&log, &[function, "vr", "isize::MAX"]);
+        assert!(text.contains(&n.to_string()), "{text}");
+    }
+    // The values array alone too large (f64: 8 bytes each): nvr = 2^60 passes the vr check.
+    let n = isize::MAX as usize / 8 + 1;
+    let status = unsafe { abi::get_real::<Lag>(host.c, &vr, n, px) };
+    assert_eq!(status, ERROR);
+    assert_one_error(&host.log(), &["fmi2GetReal", "isize::MAX"]);
+    // The instance is unharmed.
+    assert_eq!(host.real(Y.vr).0, OK);
+    assert_eq!(host.step(0.0), OK);
+}
+
+/// A misaligned array pointer (undefined behaviour for a Rust slice) is refused with fmi2Error.
+#[test]
+fn a_misaligned_array_is_refused() {
+    let host = Host::new();
+    host.init();
+    let vrs = [Y.vr, Y.vr];
+    let mut out = [0.0f64; 2];
+    let odd = unsafe { (vrs.as_ptr() as *const u8).add(1) } as *const u32;
+    let status = unsafe { abi::get_real::<Lag>(host.c, odd, 1, out.as_mut_ptr()) };
+    assert_eq!(status, ERROR);
+    assert_one_error(&host.log(), &["fmi2GetReal", "vr", "aligned"]);
+    assert_eq!(host.real(Y.vr).0, OK);
+}
