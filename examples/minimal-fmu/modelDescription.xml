@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.examples.Lag" guid="{3505ee95-2c7d-8a6f-872d-05915fc18763}" description="First-order lag T dy/dt + y = K u (srths-fmi example)" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.examples.Lag" guid="{e504d168-b226-23ca-8f3c-9dd90e4588f8}" description="First-order lag T dy/dt + y = K u (srths-fmi example)" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_example_lag" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -17,7 +17,7 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="T" valueReference="0" description="Time constant, s" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="1.0"/>
+      <Real unit="s" min="5e-324" start="1.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="K" valueReference="1" description="Static gain from u to y, dimensionless" causality="parameter" variability="fixed" initial="exact">

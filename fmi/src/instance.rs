@@ -3,17 +3,19 @@
 //! [`crate::abi`] only converts pointers and statuses.
 //!
 //! Error policy: a call that is illegal in the current state, names an unknown value reference,
-//! has the wrong type, or carries a value outside its range is rejected with fmi2Error and
-//! changes nothing (the instance stays usable). A failure of the model itself during a step
-//! moves the instance to the Error state, from which only getters, fmi2SetFMUstate, fmi2Reset
+//! has the wrong type, carries a value outside its range, or asks for a step longer than the
+//! model may take in one call ([`crate::model::MAX_INTERNAL_STEPS`]) is rejected with fmi2Error and
+//! changes nothing (the instance stays usable). A failure of the model itself during a step,
+//! and a computed value (output, calculated parameter) that is not finite, move the instance
+//! to the Error state (no NaN or infinity is ever returned with fmi2OK), from which only getters, fmi2SetFMUstate, fmi2Reset
 //! and fmi2FreeInstance are accepted. A panic inside the model moves it to the Fatal state.
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::model::{Messages, Model};
+use crate::model::{MAX_INTERNAL_STEPS, Messages, Model};
 use crate::values::Values;
-use crate::variable::{Kind, Variable, check_table};
+use crate::variable::{Causality, Kind, Variable, check_table};
 
 /// FMI 2.0 status codes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -165,6 +167,20 @@ impl Slot {
     }
 }
 
+/// The value references of the Reals a model computes: outputs and calculated parameters.
+fn computed_reals(vars: &[Variable]) -> Box<[u32]> {
+    vars.iter()
+        .filter(|v| {
+            matches!(v.kind, Kind::Real(_))
+                && matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                )
+        })
+        .map(|v| v.vr)
+        .collect()
+}
+
 /// A number per FMI type.
 const fn kind_tag(kind: &Kind) -> u8 {
     match kind {
@@ -186,6 +202,9 @@ pub struct Instance<M: Model> {
     messages: Messages,
     /// [`Slot`]s of the variable table, indexed by value reference.
     slots: Box<[Slot]>,
+    /// Value references of the Reals the model computes (outputs, calculated parameters),
+    /// checked to be finite whenever they are computed.
+    computed: Box<[u32]>,
 }
 
 /// A set of phases as a bit mask (bit `phase as u8`), so that a state check is one test.
@@ -239,6 +258,14 @@ fn not_settable(function: &str, v: &Variable, phase: Phase) -> FmiError {
         v.causality,
         v.variability,
         phase.name()
+    ))
+}
+
+#[cold]
+fn too_many_internal_steps(h: f64, internal: f64) -> FmiError {
+    FmiError::error(format!(
+        "fmi2DoStep: communicationStepSize {h} s needs {internal:.0} internal steps of this model, \
+         more than the {MAX_INTERNAL_STEPS} one step may take; split it into shorter steps"
     ))
 }
 
@@ -297,6 +324,7 @@ impl<M: Model> Instance<M> {
             log: Vec::new(),
             messages: Messages::default(),
             slots: M::VARIABLES.iter().map(Slot::of).collect(),
+            computed: computed_reals(M::VARIABLES),
         })
     }
 
@@ -452,9 +480,33 @@ impl<M: Model> Instance<M> {
             && let Some(model) = &self.s.model
         {
             model.calculate(&mut self.s.values);
+            let reals = &self.s.values.reals;
+            if let Some(&vr) = self
+                .computed
+                .iter()
+                .find(|&&vr| !reals[vr as usize].is_finite())
+            {
+                return Err(self.not_finite(function, vr));
+            }
             self.s.outputs_stale = false;
         }
         Ok(())
+    }
+
+    /// A computed value that is not finite (the model left its domain): the instance enters
+    /// the Error state, and every later get fails the same way (the outputs stay stale, so they
+    /// are computed and checked again), so that no NaN or infinity is ever returned with
+    /// fmi2OK.
+    #[cold]
+    fn not_finite(&mut self, function: &str, vr: u32) -> FmiError {
+        let v = &M::VARIABLES[vr as usize];
+        let x = self.s.values.reals[vr as usize];
+        self.s.phase = Error;
+        FmiError::error(format!(
+            "{function}: '{}' is {x} at t = {} s, not a finite number: the model left its \
+             domain; the instance is in the Error state",
+            v.name, self.s.time
+        ))
     }
 
     #[cold]
@@ -703,7 +755,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2DoStep from `t` (s) by `h` (s). `t` must equal the FMU's time up to rounding
-    /// (1e-9 relative to max(1 s, |t|)); the FMU's time becomes `t + h`.
+    /// (1e-9 relative to max(1 s, |t|)), and the step may need at most
+    /// [`MAX_INTERNAL_STEPS`] internal steps of the model ([`Model::internal_steps`]); a
+    /// refused step changes nothing. The FMU's time becomes `t + h`.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
         check_phase(self.s.phase, STEP_COMPLETE, "fmi2DoStep")?;
@@ -722,6 +776,11 @@ impl<M: Model> Instance<M> {
             .model
             .as_mut()
             .expect("a model exists in StepComplete");
+        let internal = model.internal_steps(h);
+        // (NaN, which no model should give, is refused too.)
+        if internal.is_nan() || internal > MAX_INTERNAL_STEPS as f64 {
+            return Err(too_many_internal_steps(h, internal));
+        }
         let result = model.do_step(&self.s.values, t, h, &mut self.messages);
         self.forward();
         if let Err(e) = result {
@@ -831,6 +890,7 @@ impl<M: Model> Instance<M> {
             log: Vec::new(),
             messages: Messages::default(),
             slots: self.slots.clone(),
+            computed: self.computed.clone(),
         };
         probe.deserialize_state(bytes).map_err(|e| FmiError {
             status: e.status,

@@ -24,6 +24,6 @@ pub mod variable;
 
 pub use description::{guid, model_description};
 pub use instance::{FmiError, Instance, Phase, Status};
-pub use model::{Messages, Model, ModelInfo};
+pub use model::{MAX_INTERNAL_STEPS, Messages, Model, ModelInfo};
 pub use values::{Value, Values};
 pub use variable::{Causality, Initial, Kind, Range, Variability, Variable};

@@ -24,6 +24,16 @@ pub struct ModelInfo {
     pub default_step: f64,
 }
 
+/// The most internal steps (integrator substeps, control updates) one fmi2DoStep may take:
+/// 2^20 = 1,048,576, that is 256 s of model time at the 4096 Hz internal step of the srths
+/// models (1024 s for the controller at its nominal 1024 Hz), more than any shipped record with
+/// its tail in a single call. A step needing more (say h = 1e6 s, which would take minutes, or
+/// h = 1e300 s, which would never return) is refused with fmi2Error before the model runs: the
+/// instance keeps its state and stays usable, and the host can split the step. At the cap one
+/// call takes about 0.1 s in the structure or the damper and a few seconds in the controller at
+/// its nominal horizon.
+pub const MAX_INTERNAL_STEPS: u64 = 1 << 20;
+
 /// Messages a model emits during a call, forwarded to the FMU's logger by the layer.
 #[derive(Debug, Default)]
 pub struct Messages {
@@ -58,6 +68,17 @@ pub trait Model: Sized + Send + Serialize + DeserializeOwned + 'static {
     /// Writes the calculated parameters and the outputs at the current state for the current
     /// inputs into `values`.
     fn calculate(&self, values: &mut Values);
+
+    /// An upper bound of the number of internal steps (integrator substeps, control updates)
+    /// that [`Model::do_step`] takes over a communication step of `h` seconds (positive and
+    /// finite), as an `f64` so that no `h` can overflow it. The layer refuses a step for which it
+    /// exceeds [`MAX_INTERNAL_STEPS`] before calling `do_step`. The default, 1, is for a model
+    /// whose work per step does not grow with `h` (an exact solution over the step); a model that
+    /// sub-steps must override it.
+    fn internal_steps(&self, h: f64) -> f64 {
+        let _ = h;
+        1.0
+    }
 
     /// Advances from communication point `t` (s) by `h` (s, positive) with the inputs in
     /// `values` held over the step.

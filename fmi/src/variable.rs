@@ -109,10 +109,14 @@ impl Range {
         }
     }
 
-    /// The inclusive bounds this range can state in a model description (`min`, `max`).
+    /// The inclusive bounds this range states in a model description (`min`, `max`), so that
+    /// hosts check what the FMU checks: [`Range::Positive`] gives `min` = the smallest positive
+    /// double, 5e-324 (FMI's `min` is inclusive, and 0 is refused); a side without a bound
+    /// (`Any`, the top of `Positive` and `NonNegative`) is left out.
     pub fn xml_bounds(&self) -> (Option<f64>, Option<f64>) {
         match *self {
-            Range::Any | Range::Positive => (None, None),
+            Range::Any => (None, None),
+            Range::Positive => (Some(self.interval().0), None),
             Range::NonNegative => (Some(0.0), None),
             Range::Between(lo, hi) => (Some(lo), Some(hi)),
         }

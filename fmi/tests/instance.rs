@@ -3,9 +3,9 @@
 
 mod common;
 
-use common::{Counter, K, Lag, TAU, U, Y};
+use common::{COUNTER_TICK, Counter, K, Lag, TAU, U, Y};
 use srths_fmi::instance::Category;
-use srths_fmi::{Instance, Phase, guid};
+use srths_fmi::{Instance, MAX_INTERNAL_STEPS, Phase, guid};
 
 fn lag() -> Instance<Lag> {
     Instance::new("lag", &guid::<Lag>(), true, true).expect("instantiate")
@@ -137,4 +137,31 @@ fn getters_in_initialization_mode_build_the_model() {
     i.set_real(&[K.vr], &[1.0]).unwrap();
     i.get_real(&[TAU.vr], &mut tau).unwrap();
     assert_eq!(tau, [0.1]);
+}
+
+/// Issue 12, item 8: a step that needs more than MAX_INTERNAL_STEPS internal steps of the model
+/// (h = 1e300 s never returned, 1e6 s took minutes) is refused with fmi2Error before the model
+/// runs; nothing changes and the instance stays usable. The cap itself is a legal step.
+#[test]
+fn a_step_beyond_the_internal_step_cap_is_refused_and_changes_nothing() {
+    let mut c = Instance::<Counter>::new("c", &guid::<Counter>(), true, false).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    let cap = MAX_INTERNAL_STEPS as f64 * COUNTER_TICK;
+    for h in [1e300, 1e6, f64::MAX, cap * (1.0 + 1e-12)] {
+        let e = c.do_step(0.0, h).unwrap_err();
+        assert!(
+            e.message.contains("internal steps")
+                && e.message.contains(&MAX_INTERNAL_STEPS.to_string()),
+            "{}",
+            e.message
+        );
+        assert_eq!((c.phase(), c.time()), (Phase::StepComplete, 0.0));
+        assert_eq!(c.model().unwrap().steps(), 0);
+    }
+    c.do_step(0.0, cap).unwrap();
+    c.do_step(cap, COUNTER_TICK).unwrap();
+    assert_eq!(c.model().unwrap().steps(), 2);
+    // The models of the workspace state the cap in seconds of model time in their docs.
+    assert_eq!(cap, 256.0);
 }

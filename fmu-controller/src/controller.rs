@@ -327,9 +327,17 @@ impl Controller {
         &self.design.mpc
     }
 
+    /// The number of control updates a step of `h` seconds from the current time runs: the
+    /// control instants in [t, t + h) (to rounding), as an `f64` so that no `h` overflows it.
+    pub fn updates_in(&self, h: f64) -> f64 {
+        let end = (self.state.time + h) / self.params.control_interval - INSTANT_MARGIN;
+        (end.ceil() - self.state.next_instant as f64).max(0.0)
+    }
+
     /// One communication step [t, t + h) with the inputs set at t: the reference `x_ref` (m, the
     /// structure's first-floor displacement) and the measured actuator displacement `x_meas` (m).
-    /// Runs a control update at every control instant the step covers (module docs).
+    /// Runs a control update at every control instant the step covers (module docs). A command
+    /// or estimate that is no longer finite after the step is an error naming it.
     pub fn step(&mut self, x_ref: f64, x_meas: f64, h: f64) -> Result<(), String> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
@@ -349,7 +357,23 @@ impl Controller {
             self.state.next_instant += 1;
         }
         self.state.time = end;
-        Ok(())
+        let st = &self.state;
+        let named = [
+            ("the command u", st.command),
+            ("the extrapolated reference r_hat", st.r_hat),
+            ("the estimate x_hat", st.posterior[0]),
+            ("the estimated velocity", st.posterior[1]),
+            ("the estimated disturbance", st.posterior[2]),
+            ("the predicted displacement", st.prior[0]),
+            ("the predicted velocity", st.prior[1]),
+            ("the predicted disturbance", st.prior[2]),
+        ];
+        match named.iter().find(|(_, x)| !x.is_finite()) {
+            Some((name, x)) => Err(format!(
+                "{name} is {x}, not finite (the controller left its domain)"
+            )),
+            None => Ok(()),
+        }
     }
 
     fn warn(&mut self, message: String) {

@@ -3,6 +3,7 @@
 //! thin `fmu-controller/fmu` crate.
 
 use fmu_damper::actuator::ActuatorModel;
+use fmu_damper::fmu::{ACTUATOR_DAMPING_RANGE, ACTUATOR_SQUARE_RANGE};
 use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 use srths_numerics::SIM_STEP;
@@ -10,7 +11,23 @@ use srths_numerics::SIM_STEP;
 use crate::{Controller, ControllerParams};
 
 const N: ControllerParams = ControllerParams::NOMINAL;
-const POS: Range = Range::Positive;
+
+/// Physical range of the control interval: 10 us to 1 s (s).
+pub const INTERVAL_RANGE: Range = Range::Between(1e-5, 1.0);
+/// Physical range of the extrapolation delay Td: 10 us to 1000 s (s); it must also be 1 to
+/// 1000 control intervals (checked at initialisation).
+pub const TD_RANGE: Range = Range::Between(1e-5, 1000.0);
+/// Physical range of the command delay: 0 to 1 s (s); it must also be shorter than the
+/// control interval (checked at initialisation).
+pub const DELAY_RANGE: Range = Range::Between(0.0, 1.0);
+/// Range of the output and move-suppression weights: 1e-6 to 1e6 (1/mm, 1/mm^2).
+pub const WEIGHT_RANGE: Range = Range::Between(1e-6, 1e6);
+/// Physical range of the stroke limit: 1 um to 10 m (m).
+pub const STROKE_RANGE: Range = Range::Between(1e-6, 10.0);
+/// Physical range of the velocity limit: 1 um/s to 100 m/s (m/s).
+pub const VELOCITY_RANGE: Range = Range::Between(1e-6, 100.0);
+/// Range of the Kalman filter's variances: 1e-20 m^2 (a 1e-10 m standard deviation) to 1 m^2.
+pub const VARIANCE_RANGE: Range = Range::Between(1e-20, 1.0);
 
 /// Control interval (s).
 pub const CONTROL_INTERVAL: Variable = Variable::parameter(
@@ -18,7 +35,7 @@ pub const CONTROL_INTERVAL: Variable = Variable::parameter(
     "control_interval",
     N.control_interval,
     Some("s"),
-    POS,
+    INTERVAL_RANGE,
     "Control interval: a new command every interval, held in between, s (paper: 1/1024 s)",
 );
 /// Prediction horizon P.
@@ -35,7 +52,7 @@ pub const OUTPUT_WEIGHT: Variable = Variable::parameter(
     "output_weight",
     N.output_weight,
     None,
-    POS,
+    WEIGHT_RANGE,
     "Output weight w on the tracking error in mm, 1/mm (paper: 64.072)",
 );
 /// Move-suppression weight.
@@ -44,7 +61,7 @@ pub const MOVE_WEIGHT: Variable = Variable::parameter(
     "move_weight",
     N.move_weight,
     None,
-    POS,
+    WEIGHT_RANGE,
     "Move-suppression weight on the command increments in mm, 1/mm^2 (decision: 0.1)",
 );
 /// Stroke limit (m).
@@ -53,7 +70,7 @@ pub const STROKE_LIMIT: Variable = Variable::parameter(
     "stroke_limit",
     N.stroke_limit,
     Some("m"),
-    POS,
+    STROKE_RANGE,
     "Limit on the predicted actuator displacement |x_m|, m (paper: 250 mm)",
 );
 /// Velocity limit (m/s).
@@ -62,7 +79,7 @@ pub const VELOCITY_LIMIT: Variable = Variable::parameter(
     "velocity_limit",
     N.velocity_limit,
     Some("m/s"),
-    POS,
+    VELOCITY_RANGE,
     "Limit on the predicted actuator velocity |x_m'|, m/s (paper: 100 mm/s)",
 );
 /// Extrapolation delay Td (s).
@@ -71,7 +88,7 @@ pub const TD: Variable = Variable::parameter(
     "Td",
     N.extrapolation_delay,
     Some("s"),
-    POS,
+    TD_RANGE,
     "Extrapolation delay Td of the quartic reference extrapolation, a multiple of the control interval, s (decision: 3 control intervals)",
 );
 /// Command delay (s).
@@ -80,7 +97,7 @@ pub const COMMAND_DELAY: Variable = Variable::parameter(
     "command_delay",
     N.command_delay,
     Some("s"),
-    Range::NonNegative,
+    DELAY_RANGE,
     "Delay from a control instant to the actuator applying its command, in [0, control_interval), s (decision: one 1/4096 s step of the Jacobi loop)",
 );
 /// Kalman process noise variance (m^2).
@@ -89,7 +106,7 @@ pub const PROCESS_NOISE: Variable = Variable::parameter(
     "kalman.process_noise",
     N.process_noise,
     Some("m2"),
-    POS,
+    VARIANCE_RANGE,
     "Kalman filter: variance of a white disturbance on the command per control interval, m^2 (decision)",
 );
 /// Kalman measurement noise variance (m^2).
@@ -98,7 +115,7 @@ pub const MEASUREMENT_NOISE: Variable = Variable::parameter(
     "kalman.measurement_noise",
     N.measurement_noise,
     Some("m2"),
-    POS,
+    VARIANCE_RANGE,
     "Kalman filter: variance of the displacement measurement, m^2 (decision)",
 );
 /// Kalman disturbance noise variance (m^2).
@@ -107,7 +124,7 @@ pub const DISTURBANCE_NOISE: Variable = Variable::parameter(
     "kalman.disturbance_noise",
     N.disturbance_noise,
     Some("m2"),
-    POS,
+    VARIANCE_RANGE,
     "Kalman filter: variance of the per-interval increment of the output disturbance, m^2 (decision)",
 );
 /// Actuator model numerator gain b0 (1/s^2).
@@ -116,7 +133,7 @@ pub const B0: Variable = Variable::parameter(
     "actuator.b0",
     N.actuator.b0,
     Some("1/s2"),
-    POS,
+    ACTUATOR_SQUARE_RANGE,
     "Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU's actuator)",
 );
 /// Actuator model a1 (1/s).
@@ -125,7 +142,7 @@ pub const A1: Variable = Variable::parameter(
     "actuator.a1",
     N.actuator.a1,
     Some("1/s"),
-    POS,
+    ACTUATOR_DAMPING_RANGE,
     "Prediction model G(s): a1, 1/s",
 );
 /// Actuator model a0 (1/s^2).
@@ -134,7 +151,7 @@ pub const A0: Variable = Variable::parameter(
     "actuator.a0",
     N.actuator.a0,
     Some("1/s2"),
-    POS,
+    ACTUATOR_SQUARE_RANGE,
     "Prediction model G(s): a0, 1/s^2",
 );
 /// Target displacement (m).
@@ -279,6 +296,10 @@ impl Model for ControllerFmu {
         // `clarabel_solves` keeps its name and meaning from before the active-set solver: the
         // control updates that needed the constrained QP.
         values.set_integer(&CLARABEL_SOLVES, saturating_i32(c.constrained_solves()));
+    }
+
+    fn internal_steps(&self, h: f64) -> f64 {
+        self.controller.updates_in(h)
     }
 
     fn do_step(

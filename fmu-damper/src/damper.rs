@@ -101,7 +101,8 @@ impl Damper {
 
     /// Advances by one communication step of `h` seconds with the command `u` (m) held, then draws
     /// the load-cell noise for the new time. `h` must be positive and finite and `u` finite;
-    /// otherwise the state is left unchanged and the error names the argument.
+    /// otherwise the state is left unchanged and the error names the argument. A state that is
+    /// no longer finite after the step is an error naming the state variable.
     pub fn step(&mut self, u: f64, h: f64) -> Result<(), String> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
@@ -124,6 +125,13 @@ impl Damper {
             self.state = rk4_step(|z| rate(&actuator, rho, z, u), &self.state, dt);
         }
         self.noise.advance();
+        if let Some(i) = self.state.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "the damper's state {} is {}, not finite (the model left its domain)",
+                ["x_m", "v_m", "w"][i],
+                self.state[i]
+            ));
+        }
         Ok(())
     }
 

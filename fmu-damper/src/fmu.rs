@@ -4,14 +4,34 @@
 
 use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
-use srths_numerics::SIM_STEP;
+use srths_numerics::{SIM_STEP, substeps};
 
 use crate::actuator::ActuatorModel;
 use crate::{Damper, DamperParams};
 
 const N: DamperParams = DamperParams::NOMINAL;
-const POS: Range = Range::Positive;
-const NONNEG: Range = Range::NonNegative;
+
+/// Physical range of the actuator gain b0 and stiffness coefficient a0 of
+/// G(s) = b0/(s^2 + a1 s + a0): 1e-3 to 1e8 1/s^2 (natural frequencies sqrt(a0) up to
+/// 1e4 rad/s). Shared with the controller's prediction model.
+pub const ACTUATOR_SQUARE_RANGE: Range = Range::Between(1e-3, 1e8);
+/// Physical range of the actuator damping coefficient a1: 1e-3 to 1e4 1/s. With a0 in
+/// [`ACTUATOR_SQUARE_RANGE`] every pole of G has |s| <= 1e4 rad/s, so |s| h <= 2.44 at the
+/// internal step h = 1/4096 s, inside the RK4 stability region (which holds |z| <= 2.6 in the
+/// whole left half plane): no actuator in range makes the integration unstable.
+pub const ACTUATOR_DAMPING_RANGE: Range = Range::Between(1e-3, 1e4);
+/// Physical range of the viscous coefficients k_xa (N s/m) and k_xb (N s/(m V)), of the Dahl
+/// forces k_wa (N) and k_wb (N/V): 0 to 1e7 (large-scale MR dampers reach 2e5 N). The
+/// campaigns' lognormal k_xa and k_wa (CV 20 %) are truncated at more than 40 standard
+/// deviations of their logarithm.
+pub const FORCE_COEFFICIENT_RANGE: Range = Range::Between(0.0, 1e7);
+/// Physical range of the Dahl shape parameter rho: 0 to 1e7 1/m (the paper's is 4795 1/m).
+pub const RHO_RANGE: Range = Range::Between(0.0, 1e7);
+/// Physical range of the coil voltages V_min, V_max: 0 to 100 V (MR damper coils run at up to
+/// 24 V; the shipped campaigns draw V_max in [1.5, 3] V).
+pub const VOLTAGE_RANGE: Range = Range::Between(0.0, 100.0);
+/// Physical range of the load-cell noise standard deviation sigma_f: 0 to 1e6 N.
+pub const NOISE_RANGE: Range = Range::Between(0.0, 1e6);
 
 /// Actuator numerator gain b0 (1/s^2).
 pub const B0: Variable = Variable::parameter(
@@ -19,7 +39,7 @@ pub const B0: Variable = Variable::parameter(
     "actuator.b0",
     N.actuator.b0,
     Some("1/s2"),
-    POS,
+    ACTUATOR_SQUARE_RANGE,
     "Actuator G(s) = b0/(s^2 + a1 s + a0): numerator gain b0, 1/s^2",
 );
 /// Actuator damping coefficient a1 (1/s).
@@ -28,7 +48,7 @@ pub const A1: Variable = Variable::parameter(
     "actuator.a1",
     N.actuator.a1,
     Some("1/s"),
-    POS,
+    ACTUATOR_DAMPING_RANGE,
     "Actuator G(s): coefficient a1, 1/s",
 );
 /// Actuator stiffness coefficient a0 (1/s^2).
@@ -37,7 +57,7 @@ pub const A0: Variable = Variable::parameter(
     "actuator.a0",
     N.actuator.a0,
     Some("1/s2"),
-    POS,
+    ACTUATOR_SQUARE_RANGE,
     "Actuator G(s): coefficient a0, 1/s^2",
 );
 /// Passive viscous coefficient k_xa (N s/m).
@@ -46,7 +66,7 @@ pub const K_XA: Variable = Variable::parameter(
     "k_xa",
     N.k_xa,
     Some("N.s/m"),
-    NONNEG,
+    FORCE_COEFFICIENT_RANGE,
     "MR damper viscous coefficient, passive part, N s/m (paper: 9.78 N s/cm)",
 );
 /// Voltage-dependent viscous coefficient k_xb (N s/(m V)).
@@ -55,7 +75,7 @@ pub const K_XB: Variable = Variable::parameter(
     "k_xb",
     N.k_xb,
     Some("N.s/(m.V)"),
-    NONNEG,
+    FORCE_COEFFICIENT_RANGE,
     "MR damper viscous coefficient per volt, N s/(m V) (paper: 40.75 N s/(cm V))",
 );
 /// Passive Dahl force k_wa (N).
@@ -64,7 +84,7 @@ pub const K_WA: Variable = Variable::parameter(
     "k_wa",
     N.k_wa,
     Some("N"),
-    NONNEG,
+    FORCE_COEFFICIENT_RANGE,
     "MR damper Dahl (dry-friction) force, passive part, N",
 );
 /// Voltage-dependent Dahl force k_wb (N/V).
@@ -73,7 +93,7 @@ pub const K_WB: Variable = Variable::parameter(
     "k_wb",
     N.k_wb,
     Some("N/V"),
-    NONNEG,
+    FORCE_COEFFICIENT_RANGE,
     "MR damper Dahl force per volt, N/V",
 );
 /// Dahl shape parameter rho (1/m).
@@ -82,7 +102,7 @@ pub const RHO: Variable = Variable::parameter(
     "rho",
     N.rho,
     Some("1/m"),
-    NONNEG,
+    RHO_RANGE,
     "Dahl model shape parameter, 1/m (paper: 47.95 1/cm)",
 );
 /// Low voltage of the bang-bang rule (V).
@@ -91,7 +111,7 @@ pub const V_MIN: Variable = Variable::parameter(
     "V_min",
     N.v_min,
     Some("V"),
-    NONNEG,
+    VOLTAGE_RANGE,
     "Bang-bang low voltage, V (decision: 0 V; the paper gives no range)",
 );
 /// High voltage of the bang-bang rule (V).
@@ -100,7 +120,7 @@ pub const V_MAX: Variable = Variable::parameter(
     "V_max",
     N.v_max,
     Some("V"),
-    NONNEG,
+    VOLTAGE_RANGE,
     "Bang-bang high voltage, V (decision: 2.25 V; the paper gives no range)",
 );
 /// Load-cell noise standard deviation (N).
@@ -109,7 +129,7 @@ pub const SIGMA_F: Variable = Variable::parameter(
     "sigma_f",
     N.sigma_f,
     Some("N"),
-    NONNEG,
+    NOISE_RANGE,
     "Load-cell noise standard deviation, N (decision: 2.18 N, the benchmark's noise power 1.16e-3 at 4096 Hz)",
 );
 /// Seed of the load-cell noise generator.
@@ -117,7 +137,7 @@ pub const NOISE_SEED: Variable = Variable::integer_parameter(
     11,
     "noise_seed",
     N.noise_seed as i32,
-    NONNEG,
+    Range::NonNegative,
     "Seed of the load-cell noise generator (ChaCha8); the same seed gives the same run bit for bit",
 );
 /// Whether the load-cell noise is added.
@@ -233,6 +253,10 @@ impl Model for DamperFmu {
         values.set_real(&F_MEASURED, d.measured_force());
         values.set_real(&VOLTAGE, d.voltage());
         values.set_real(&W, d.dahl_state());
+    }
+
+    fn internal_steps(&self, h: f64) -> f64 {
+        substeps(h, SIM_STEP).0 as f64
     }
 
     fn do_step(

@@ -4,11 +4,28 @@
 
 use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
-use srths_numerics::SIM_STEP;
+use srths_numerics::{SIM_STEP, substeps};
 
 use crate::{Structure, StructureParams};
 
 const N: StructureParams = StructureParams::NOMINAL;
+
+/// Physical range of the beam and column lengths L_b, L_c: 5 cm to 50 m (m). The paper's
+/// campaigns draw them lognormal (unbounded above): the range truncates the distribution at
+/// more than 20 standard deviations of its logarithm from the nominal value on either side.
+pub const LENGTH_RANGE: Range = Range::Between(0.05, 50.0);
+/// Physical range of the floor mass m: 1 kg to 1e8 kg (100,000 t) per floor (kg). The
+/// campaigns' lognormal m (mean 1000 kg, CV 20 %) is truncated at more than 30 standard
+/// deviations of its logarithm.
+pub const MASS_RANGE: Range = Range::Between(1.0, 1e8);
+/// Physical range of the modal damping ratio zeta: 1e-4 to 1 (critical damping). The
+/// campaigns' lognormal zeta (mean 0.05, CV 20 %) is truncated at more than 15 standard
+/// deviations of its logarithm.
+pub const DAMPING_RANGE: Range = Range::Between(1e-4, 1.0);
+/// Physical range of Young's modulus E: 1 MPa (soft polymers) to 10 TPa (beyond diamond) (Pa).
+pub const MODULUS_RANGE: Range = Range::Between(1e6, 1e13);
+/// Physical range of the second moments of area I_c, I_b: 1e-12 to 10 m^4.
+pub const AREA_MOMENT_RANGE: Range = Range::Between(1e-12, 10.0);
 
 /// Beam length L_b (m).
 pub const L_B: Variable = Variable::parameter(
@@ -16,7 +33,7 @@ pub const L_B: Variable = Variable::parameter(
     "L_b",
     N.l_b,
     Some("m"),
-    Range::Positive,
+    LENGTH_RANGE,
     "Beam length (bay width), m",
 );
 /// Column length L_c (m).
@@ -25,7 +42,7 @@ pub const L_C: Variable = Variable::parameter(
     "L_c",
     N.l_c,
     Some("m"),
-    Range::Positive,
+    LENGTH_RANGE,
     "Column length (story height), m",
 );
 /// Floor mass m (kg).
@@ -34,7 +51,7 @@ pub const M: Variable = Variable::parameter(
     "m",
     N.m,
     Some("kg"),
-    Range::Positive,
+    MASS_RANGE,
     "Mass of each floor, kg",
 );
 /// Modal damping ratio zeta.
@@ -43,7 +60,7 @@ pub const ZETA: Variable = Variable::parameter(
     "zeta",
     N.zeta,
     None,
-    Range::Positive,
+    DAMPING_RANGE,
     "Modal damping ratio, the same in all three modes (classical modal damping), dimensionless",
 );
 /// Young's modulus E (Pa).
@@ -52,7 +69,7 @@ pub const E: Variable = Variable::parameter(
     "E",
     N.e,
     Some("Pa"),
-    Range::Positive,
+    MODULUS_RANGE,
     "Young's modulus of the steel, Pa",
 );
 /// Column second moment of area I_c (m^4).
@@ -61,7 +78,7 @@ pub const I_C: Variable = Variable::parameter(
     "I_c",
     N.i_c,
     Some("m4"),
-    Range::Positive,
+    AREA_MOMENT_RANGE,
     "Second moment of area of a column, m^4",
 );
 /// Beam second moment of area I_b (m^4).
@@ -70,7 +87,7 @@ pub const I_B: Variable = Variable::parameter(
     "I_b",
     N.i_b,
     Some("m4"),
-    Range::Positive,
+    AREA_MOMENT_RANGE,
     "Second moment of area of a beam, m^4",
 );
 /// Ground acceleration a_g (m/s^2).
@@ -237,6 +254,10 @@ impl Model for StructureFmu {
         }
     }
 
+    fn internal_steps(&self, h: f64) -> f64 {
+        substeps(h, SIM_STEP).0 as f64
+    }
+
     fn do_step(
         &mut self,
         values: &Values,
@@ -245,10 +266,15 @@ impl Model for StructureFmu {
         _msg: &mut Messages,
     ) -> Result<(), String> {
         self.structure.step(values.real(&A_G), values.real(&F), h);
-        if self.structure.state().iter().any(|z| !z.is_finite()) {
-            return Err("the structure's state is no longer finite".into());
+        let z = self.structure.state();
+        match z.iter().position(|z| !z.is_finite()) {
+            Some(i) => Err(format!(
+                "the structure's state {} is {}, not finite (the frame left its domain)",
+                if i < 3 { X[i].name } else { V[i - 3].name },
+                z[i]
+            )),
+            None => Ok(()),
         }
-        Ok(())
     }
 }
 

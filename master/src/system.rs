@@ -322,7 +322,10 @@ impl<'a> Resolver<'a> {
     }
 
     /// Checks a distribution's support against a declared range: a bounded side outside it is
-    /// an error, an unbounded one a warning with the probability of a sample outside.
+    /// an error, an unbounded one a warning with the probability of a sample outside. A side
+    /// whose tail outside the range has a probability below f64::EPSILON (the lognormal inputs
+    /// of the shipped studies against the physical ranges of the FMUs: their tails beyond 12
+    /// standard deviations) is neither: a sampler's uniform draws do not resolve it.
     fn support(
         &mut self,
         at: &Loc,
@@ -333,8 +336,10 @@ impl<'a> Resolver<'a> {
         warnings: &mut Vec<String>,
     ) {
         let (s_lo, s_hi) = (d.inv_cdf(0.0), d.inv_cdf(1.0));
-        let below = lo.is_some_and(|lo| s_lo < lo);
-        let above = hi.is_some_and(|hi| s_hi > hi);
+        let p_below = lo.filter(|&lo| s_lo < lo).map_or(0.0, |lo| d.cdf(lo));
+        let p_above = hi.filter(|&hi| s_hi > hi).map_or(0.0, |hi| 1.0 - d.cdf(hi));
+        let below = p_below >= f64::EPSILON;
+        let above = p_above >= f64::EPSILON;
         if !(below || above) {
             return;
         }
@@ -345,7 +350,7 @@ impl<'a> Resolver<'a> {
             ));
             return;
         }
-        let p = lo.map(|lo| d.cdf(lo)).unwrap_or(0.0) + hi.map(|hi| 1.0 - d.cdf(hi)).unwrap_or(0.0);
+        let p = p_below + p_above;
         warnings.push(format!(
             "{at}: a sample falls outside the declared range {} of {port} with probability {p:.3e}; such runs fail",
             range_text(lo, hi)

@@ -234,7 +234,7 @@ fn a_parameter_outside_its_declared_range() {
         &damper_parameters("{ V_max = -1 }"),
         &[],
         "study.toml:32:16: system.units[1].parameters.V_max: -1 is outside the declared range \
-         [0, inf] of damper.V_max",
+         [0, 100] of damper.V_max",
     );
 }
 
@@ -292,7 +292,7 @@ fn set_outside_the_declared_range() {
     assert_error(
         PAPER,
         &["damper.V_max=-2"],
-        "--set damper.V_max=-2: -2 is outside the declared range [0, inf] of damper.V_max",
+        "--set damper.V_max=-2: -2 is outside the declared range [0, 100] of damper.V_max",
     );
 }
 
@@ -450,7 +450,7 @@ fn a_bounded_distribution_leaving_the_declared_range() {
         ),
         &[],
         "study.toml:130:10: campaign.inputs[5].target: the distribution's support [-10, 100] \
-         leaves the declared range [0, inf] of damper.k_wa",
+         leaves the declared range [0, 10000000] of damper.k_wa",
     );
 }
 
@@ -468,7 +468,7 @@ fn an_unbounded_distribution_that_can_leave_the_declared_range_is_a_warning() {
         s.system.warnings,
         [
             "study.toml:130:10: campaign.inputs[5].target: a sample falls outside the declared \
-          range [0, inf] of damper.k_wa with probability 2.255e-2; such runs fail"
+          range [0, 10000000] of damper.k_wa with probability 2.255e-2; such runs fail"
         ]
     );
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.Controller" guid="{4daa3b58-cabe-ab48-7983-1ba57a77ab4e}" description="Tracking controller of srths: model predictive control (active-set QP, clarabel fallback) with a Kalman filter and quartic reference extrapolation" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.Controller" guid="{7c52903c-62ea-6f38-5600-1e4bdd11a027}" description="Tracking controller of srths: model predictive control (active-set QP, clarabel fallback) with a Kalman filter and quartic reference extrapolation" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
@@ -19,7 +19,7 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="control_interval" valueReference="0" description="Control interval: a new command every interval, held in between, s (paper: 1/1024 s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.0009765625"/>
+      <Real unit="s" min="1e-5" max="1.0" start="0.0009765625"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="P" valueReference="1" description="Prediction horizon, number of control intervals and of future commands (paper: 10)" causality="parameter" variability="fixed" initial="exact">
@@ -27,51 +27,51 @@
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="output_weight" valueReference="2" description="Output weight w on the tracking error in mm, 1/mm (paper: 64.072)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="64.072"/>
+      <Real min="1e-6" max="1000000.0" start="64.072"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="move_weight" valueReference="3" description="Move-suppression weight on the command increments in mm, 1/mm^2 (decision: 0.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1"/>
+      <Real min="1e-6" max="1000000.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="stroke_limit" valueReference="4" description="Limit on the predicted actuator displacement |x_m|, m (paper: 250 mm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.25"/>
+      <Real unit="m" min="1e-6" max="10.0" start="0.25"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="velocity_limit" valueReference="5" description="Limit on the predicted actuator velocity |x_m&apos;|, m/s (paper: 100 mm/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.1"/>
+      <Real unit="m/s" min="1e-6" max="100.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="Td" valueReference="6" description="Extrapolation delay Td of the quartic reference extrapolation, a multiple of the control interval, s (decision: 3 control intervals)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.0029296875"/>
+      <Real unit="s" min="1e-5" max="1000.0" start="0.0029296875"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="command_delay" valueReference="7" description="Delay from a control instant to the actuator applying its command, in [0, control_interval), s (decision: one 1/4096 s step of the Jacobi loop)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="0.000244140625"/>
+      <Real unit="s" min="0.0" max="1.0" start="0.000244140625"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="kalman.process_noise" valueReference="8" description="Kalman filter: variance of a white disturbance on the command per control interval, m^2 (decision)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="1e-8"/>
+      <Real unit="m2" min="1e-20" max="1.0" start="1e-8"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="kalman.measurement_noise" valueReference="9" description="Kalman filter: variance of the displacement measurement, m^2 (decision)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="1e-12"/>
+      <Real unit="m2" min="1e-20" max="1.0" start="1e-12"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="kalman.disturbance_noise" valueReference="10" description="Kalman filter: variance of the per-interval increment of the output disturbance, m^2 (decision)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="1e-12"/>
+      <Real unit="m2" min="1e-20" max="1.0" start="1e-12"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="actuator.b0" valueReference="11" description="Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU&apos;s actuator)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="3060.0"/>
+      <Real unit="1/s2" min="0.001" max="100000000.0" start="3060.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="actuator.a1" valueReference="12" description="Prediction model G(s): a1, 1/s" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="267.0"/>
+      <Real unit="1/s" min="0.001" max="10000.0" start="267.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="actuator.a0" valueReference="13" description="Prediction model G(s): a0, 1/s^2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" start="3060.0"/>
+      <Real unit="1/s2" min="0.001" max="100000000.0" start="3060.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="x_ref" valueReference="14" description="Target displacement (the structure&apos;s first floor), m" causality="input" variability="continuous">

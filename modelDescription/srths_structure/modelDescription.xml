@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.Structure" guid="{3ed9826f-f6ce-be61-7f06-3a156eee94ce}" description="Numerical substructure of srths: 3-story, 2-bay steel moment frame (benchmark frame), RK4 at 1/4096 s" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.Structure" guid="{2c97611c-1a76-93a8-05ca-e8ede9c5d4bb}" description="Numerical substructure of srths: 3-story, 2-bay steel moment frame (benchmark frame), RK4 at 1/4096 s" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_structure" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -21,31 +21,31 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="L_b" valueReference="0" description="Beam length (bay width), m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.762"/>
+      <Real unit="m" min="0.05" max="50.0" start="0.762"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="L_c" valueReference="1" description="Column length (story height), m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.635"/>
+      <Real unit="m" min="0.05" max="50.0" start="0.635"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="m" valueReference="2" description="Mass of each floor, kg" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="1000.0"/>
+      <Real unit="kg" min="1.0" max="100000000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="zeta" valueReference="3" description="Modal damping ratio, the same in all three modes (classical modal damping), dimensionless" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05"/>
+      <Real min="0.0001" max="1.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="E" valueReference="4" description="Young&apos;s modulus of the steel, Pa" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" start="200000000000.0"/>
+      <Real unit="Pa" min="1000000.0" max="10000000000000.0" start="200000000000.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="I_c" valueReference="5" description="Second moment of area of a column, m^4" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m4" start="1.048901e-6"/>
+      <Real unit="m4" min="1e-12" max="10.0" start="1.048901e-6"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="I_b" valueReference="6" description="Second moment of area of a beam, m^4" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m4" start="2.55267e-7"/>
+      <Real unit="m4" min="1e-12" max="10.0" start="2.55267e-7"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="a_g" valueReference="7" description="Ground acceleration, m/s^2, held over the step" causality="input" variability="continuous">

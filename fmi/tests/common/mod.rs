@@ -219,10 +219,20 @@ impl Model for Lag {
     }
 }
 
+/// The internal step of [`Counter`] (s).
+pub const COUNTER_TICK: f64 = 1.0 / 4096.0;
+
 /// A second model, for states that come from another FMU.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Counter {
     n: u32,
+}
+
+impl Counter {
+    /// Steps taken so far.
+    pub fn steps(&self) -> u32 {
+        self.n
+    }
 }
 
 impl Model for Counter {
@@ -245,6 +255,12 @@ impl Model for Counter {
 
     fn calculate(&self, values: &mut Values) {
         values.set_real(&Self::VARIABLES[1], self.n as f64);
+    }
+
+    /// One internal step per [`COUNTER_TICK`] of the communication step (as a sub-stepping
+    /// integrator counts), so that the layer's cap on internal steps can be tested.
+    fn internal_steps(&self, h: f64) -> f64 {
+        (h / COUNTER_TICK).ceil()
     }
 
     fn do_step(&mut self, _: &Values, _: f64, _: f64, _: &mut Messages) -> Result<(), String> {

@@ -616,7 +616,19 @@ pub fn non_finite_values_are_rejected(case: &Case) {
     run(&inst, case, 0, 2, 1.0);
 }
 
-/// Zero and negative values of the strictly positive parameters are rejected, naming them.
+/// The next double below (`dir` = -1) or above (`dir` = 1) `x`.
+fn next_double(x: f64, dir: i32) -> f64 {
+    if x == 0.0 {
+        return f64::from_bits(1) * dir as f64;
+    }
+    let up = (x > 0.0) == (dir > 0);
+    f64::from_bits(if up { x.to_bits() + 1 } else { x.to_bits() - 1 })
+}
+
+/// Issue 12, item 9: every Real parameter declares its physical range in the model
+/// description, and the FMU enforces exactly that range: `min` and `max` are accepted, the next
+/// doubles outside them are refused with a message naming the parameter and the range; zero and
+/// negative values of the strictly positive parameters are refused too.
 pub fn out_of_range_parameters_are_rejected(case: &Case) {
     let f = case.fmu();
     let inst = Instance::new(f);
@@ -627,9 +639,50 @@ pub fn out_of_range_parameters_are_rejected(case: &Case) {
         let start = f.md.variable(name).real_start().expect("start");
         for x in [0.0, -0.0, -1e-300, -start, -1.0] {
             let s = inst.set_named(&[(name, x)]);
-            rejected(&inst, s, &["fmi2SetReal", name, "positive"]);
+            rejected(&inst, s, &["fmi2SetReal", name, "outside"]);
         }
         assert_eq!(inst.real(name), start);
+    }
+    for v in f.md.select("parameter", VarType::Real) {
+        let bound = |key: &str| -> f64 {
+            let text = v
+                .attrs
+                .get(key)
+                .unwrap_or_else(|| panic!("{}: parameter {} declares no {key}", f.name, v.name));
+            text.parse()
+                .unwrap_or_else(|e| panic!("{} {key}={text}: {e}", v.name))
+        };
+        let (min, max) = (bound("min"), bound("max"));
+        let start = v.real_start().expect("start");
+        assert!(
+            min <= start && start <= max,
+            "{}: start outside its range",
+            v.name
+        );
+        for (x, dir) in [(min, -1), (max, 1)] {
+            ok(
+                &inst,
+                inst.set_real(&[v.vr], &[x]),
+                &format!("{} = {x}", v.name),
+            );
+            let outside = next_double(x, dir);
+            let s = inst.set_real(&[v.vr], &[outside]);
+            rejected(&inst, s, &["fmi2SetReal", &v.name, "outside"]);
+        }
+        // (No read-back here: a get in initialisation mode builds the model, which a bound
+        // of one parameter with the start values of the others may not allow.)
+        ok(
+            &inst,
+            inst.set_real(&[v.vr], &[start]),
+            "restore the start value",
+        );
+    }
+    for (name, _, start) in real_parameters(f) {
+        assert_eq!(
+            inst.real(&name),
+            start,
+            "{name}: a refused set wrote a value"
+        );
     }
     ok(&inst, inst.exit_init(), "fmi2ExitInitializationMode");
 }
@@ -676,6 +729,41 @@ pub fn bad_steps_are_rejected(case: &Case) {
     rejected(&inst, s, &["fmi2SetupExperiment", "stopTime"]);
     let s = unsafe { (inst.f().fmi2SetupExperiment)(inst.c, 0, 0.0, f64::NAN, 0, 0.0) };
     rejected(&inst, s, &["fmi2SetupExperiment", "startTime"]);
+}
+
+/// Issue 12, item 8: a step that needs more internal steps than the layer's cap (h = 1e300 s
+/// never returned, 1e6 s took minutes) is refused at once with fmi2Error naming the cap; the
+/// FMU does not advance and keeps stepping normally. A 10 s step (40960 substeps at 4096 Hz,
+/// as a host with a coarse output interval asks) is accepted.
+pub fn huge_steps_are_refused(case: &Case) {
+    let f = case.fmu();
+    let h = case.h();
+    let inst = Instance::new(f);
+    initialize(&inst, &[]);
+    inst.take_log();
+    let reference = output_bits(&inst);
+    for step in [1e300, f64::MAX, 1e6] {
+        let start = std::time::Instant::now();
+        let status = inst.do_step(0.0, step);
+        assert!(
+            start.elapsed().as_secs_f64() < 1.0,
+            "h = {step} s took {:?}",
+            start.elapsed()
+        );
+        rejected(&inst, status, &["fmi2DoStep", "internal steps", "1048576"]);
+        assert_eq!(inst.last_successful_time(), Ok(0.0));
+        assert!(
+            output_bits(&inst) == reference,
+            "a refused step changed the outputs"
+        );
+    }
+    ok(
+        &inst,
+        inst.do_step(0.0, h),
+        "fmi2DoStep after a refused one",
+    );
+    ok(&inst, inst.do_step(h, 10.0), "a 10 s step");
+    assert_eq!(inst.last_successful_time(), Ok(h + 10.0));
 }
 
 /// fmi2Instantiate returns NULL and logs the reason for a wrong GUID, a wrong fmuType, a NULL
@@ -1221,6 +1309,7 @@ macro_rules! abi_checks {
             non_finite_values_are_rejected,
             out_of_range_parameters_are_rejected,
             bad_steps_are_rejected,
+            huge_steps_are_refused,
             bad_instantiations_return_null,
             unsupported_functions_are_errors,
             null_callbacks_and_resource_locations_work,
