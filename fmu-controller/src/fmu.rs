@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 use srths_numerics::SIM_STEP;
 
+use crate::params::MAX_HORIZON;
 use crate::{Controller, ControllerParams};
 
 const N: ControllerParams = ControllerParams::NOMINAL;
@@ -43,8 +44,8 @@ pub const HORIZON: Variable = Variable::integer_parameter(
     1,
     "P",
     N.horizon as i32,
-    Range::Between(1.0, 200.0),
-    "Prediction horizon, number of control intervals and of future commands (paper: 10)",
+    Range::Between(1.0, MAX_HORIZON as f64),
+    "Prediction horizon, number of control intervals and of future commands (paper: 10); a constrained update costs about 5 us at P = 10, 0.27 ms at 50, 2.3 ms at 100",
 );
 /// Output weight w.
 pub const OUTPUT_WEIGHT: Variable = Variable::parameter(
@@ -328,6 +329,31 @@ mod tests {
         srths_fmi::description::assert_model_consistent::<ControllerFmu>(env!(
             "CARGO_MANIFEST_DIR"
         ));
+    }
+
+    /// Issue 12, item 19: P = 200 (the former maximum) cost 700 times P = 10 per update; the
+    /// declared maximum is now 100, where the cost is documented (params::MAX_HORIZON).
+    #[test]
+    fn the_horizon_is_bounded_at_100() {
+        let mut i = srths_fmi::Instance::<ControllerFmu>::new(
+            "c",
+            &srths_fmi::guid::<ControllerFmu>(),
+            true,
+            false,
+        )
+        .unwrap();
+        i.enter_initialization_mode().unwrap();
+        for p in [101, 200] {
+            let e = i.set_integer(&[HORIZON.vr], &[p]).unwrap_err();
+            assert!(
+                e.message.contains("'P'") && e.message.contains("outside [1, 100]"),
+                "{}",
+                e.message
+            );
+        }
+        i.set_integer(&[HORIZON.vr], &[100]).unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.model().unwrap().controller.params().horizon, 100);
     }
 
     #[test]

@@ -6,6 +6,19 @@ use serde::{Deserialize, Serialize};
 /// The nominal control interval, 1/1024 s (every 4th step of the 4096 Hz hybrid loop).
 pub const CONTROL_INTERVAL: f64 = 1.0 / 1024.0;
 
+/// The longest prediction horizon P accepted (control intervals), 100 (200 before issue 12).
+///
+/// The cost of an update grows with P. Measured (thread CPU time, one core of the shared
+/// build machine, nominal parameters otherwise, paper actuator as the plant): per
+/// unconstrained update (El Centro at 40 %) 0.12 us at P = 10, 0.26 us at 50, 0.41 us at 100,
+/// 0.66 us at 200; per constrained update (a 50 mm 2 Hz sine that keeps the velocity limit
+/// active in every update) 5.2 us at P = 10, 43 us at 25, 273 us at 50, 2.3 ms at 100, 8.0 ms at
+/// 150 and more than 20 ms at 200. The real-time budget is one control interval (977 us at
+/// 1024 Hz): constrained updates keep it up to P of about 60, P = 100 needs a control interval
+/// of at least 1/400 s for real time, and offline a fully constrained 90 s record at P = 100
+/// takes about 3.5 min (at P = 200 it took hours, hence the bound).
+pub const MAX_HORIZON: usize = 100;
+
 /// Design parameters of the tracking controller. All values are SI; the controller converts to
 /// millimetres internally (the paper's constraint units).
 ///
@@ -107,9 +120,9 @@ impl ControllerParams {
             }
         };
         positive("control_interval", self.control_interval)?;
-        if self.horizon == 0 || self.horizon > 200 {
+        if self.horizon == 0 || self.horizon > MAX_HORIZON {
             return Err(format!(
-                "horizon must be between 1 and 200 control intervals, got {}",
+                "horizon must be between 1 and {MAX_HORIZON} control intervals, got {}",
                 self.horizon
             ));
         }
@@ -191,6 +204,13 @@ mod tests {
             "extrapolation_delay",
         );
         check(ControllerParams { horizon: 0, ..n }, "horizon");
+        check(
+            ControllerParams {
+                horizon: MAX_HORIZON + 1,
+                ..n
+            },
+            "horizon",
+        );
         check(
             ControllerParams {
                 move_weight: 0.0,

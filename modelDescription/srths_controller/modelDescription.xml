@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.Controller" guid="{7c52903c-62ea-6f38-5600-1e4bdd11a027}" description="Tracking controller of srths: model predictive control (active-set QP, clarabel fallback) with a Kalman filter and quartic reference extrapolation" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.Controller" guid="{31bb771f-76b4-9e9f-0fae-35b807b4cc24}" description="Tracking controller of srths: model predictive control (active-set QP, clarabel fallback) with a Kalman filter and quartic reference extrapolation" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
@@ -22,8 +22,8 @@
       <Real unit="s" min="1e-5" max="1.0" start="0.0009765625"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="P" valueReference="1" description="Prediction horizon, number of control intervals and of future commands (paper: 10)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="200" start="10"/>
+    <ScalarVariable name="P" valueReference="1" description="Prediction horizon, number of control intervals and of future commands (paper: 10); a constrained update costs about 5 us at P = 10, 0.27 ms at 50, 2.3 ms at 100" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="100" start="10"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="output_weight" valueReference="2" description="Output weight w on the tracking error in mm, 1/mm (paper: 64.072)" causality="parameter" variability="fixed" initial="exact">

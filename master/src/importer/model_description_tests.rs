@@ -724,15 +724,23 @@ fn the_committed_model_descriptions_parse_with_their_ranges() {
     }
 
     let damper = &parsed["srths_damper"];
-    for name in [
-        "V_min", "V_max", "k_xa", "k_xb", "k_wa", "k_wb", "rho", "sigma_f",
-    ] {
+    for name in ["k_xa", "k_xb", "k_wa", "k_wb", "rho"] {
         assert_eq!(
             damper.variable(name).unwrap().real_range(),
-            (Some(0.0), None),
-            "damper {name} has min=\"0.0\""
+            (Some(0.0), Some(1e7)),
+            "damper {name} has min=\"0.0\" max=\"10000000.0\""
         );
     }
+    for name in ["V_min", "V_max"] {
+        assert_eq!(
+            damper.variable(name).unwrap().real_range(),
+            (Some(0.0), Some(100.0))
+        );
+    }
+    assert_eq!(
+        damper.variable("sigma_f").unwrap().real_range(),
+        (Some(0.0), Some(1e6))
+    );
     assert_eq!(damper.variable("V_max").unwrap().real_start(), Some(2.25));
     assert_eq!(
         damper.variable("noise_seed").unwrap().integer_range(),
@@ -740,7 +748,7 @@ fn the_committed_model_descriptions_parse_with_their_ranges() {
     );
     assert_eq!(
         damper.variable("actuator.b0").unwrap().real_range(),
-        (None, None)
+        (Some(1e-3), Some(1e8))
     );
 
     let controller = &parsed["srths_controller"];
@@ -749,27 +757,37 @@ fn the_committed_model_descriptions_parse_with_their_ranges() {
         VariableType::Integer {
             start: Some(10),
             min: Some(1),
-            max: Some(200),
+            max: Some(100),
             declared_type: None
         }
     );
     assert_eq!(
         controller.variable("command_delay").unwrap().real_range(),
-        (Some(0.0), None)
+        (Some(0.0), Some(1.0))
     );
     assert_eq!(
         controller
             .variable("control_interval")
             .unwrap()
             .real_range(),
-        (None, None)
+        (Some(1e-5), Some(1.0))
     );
 
-    // The structure declares no range: every variable is unbounded.
+    // The structure declares a physical range for each parameter and none for its inputs and
+    // outputs.
     let structure = &parsed["srths_structure"];
-    assert!(!structure.variables.is_empty());
+    assert_eq!(
+        structure.variable("m").unwrap().real_range(),
+        (Some(1.0), Some(1e8))
+    );
+    assert_eq!(
+        structure.variable("L_c").unwrap().real_range(),
+        (Some(0.05), Some(50.0))
+    );
     for v in &structure.variables {
-        assert_eq!(v.real_range(), (None, None), "{}", v.name);
+        if v.name.contains('[') || v.name == "a_g" || v.name == "f" {
+            assert_eq!(v.real_range(), (None, None), "{}", v.name);
+        }
         assert_eq!(v.integer_range(), (None, None), "{}", v.name);
     }
 }
