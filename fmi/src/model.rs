@@ -30,8 +30,9 @@ pub struct ModelInfo {
 /// its tail in a single call. A step needing more (say h = 1e6 s, which would take minutes, or
 /// h = 1e300 s, which would never return) is refused with fmi2Error before the model runs: the
 /// instance keeps its state and stays usable, and the host can split the step. At the cap one
-/// call takes about 0.1 s in the structure or the damper and a few seconds in the controller at
-/// its nominal horizon.
+/// call takes under 0.1 s of CPU in the structure or the damper (measured: 0.057 s and 0.034 s
+/// for a 256 s step through fmpy), and in the controller at its nominal horizon about 0.1 s
+/// unconstrained, up to about 5 s if every update needs the constrained QP (5 us each).
 pub const MAX_INTERNAL_STEPS: u64 = 1 << 20;
 
 /// Messages a model emits during a call, forwarded to the FMU's logger by the layer.
