@@ -192,7 +192,7 @@ fn main() -> Result<(), String> {
         g(&ot_kr["validation_error"]),
         kr_err,
         ll_at_ot,
-        kr.log_likelihood
+        kr.log_likelihood()
     );
     Ok(())
 }

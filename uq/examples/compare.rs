@@ -89,7 +89,7 @@ fn main() -> Result<(), String> {
         let mut k = json!({
             "fit_seconds": kr_secs,
             "validation_error": kr.validation_error(&xv, &yv),
-            "theta": kr.theta, "log_likelihood": kr.log_likelihood, "loo": kr.loo,
+            "theta": kr.theta(), "log_likelihood": kr.log_likelihood(), "loo": kr.loo(),
         });
         if let Some(p) = a.get(2) {
             let ot = read(p)?;

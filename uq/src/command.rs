@@ -311,7 +311,7 @@ fn fit_qoi(
         seed: args.seed.wrapping_add(17 + q as u64),
         ..KrigingOptions::default()
     };
-    let kr = Kriging::fit(&xt, &yt, &kopts).map_err(ctx)?;
+    let kr = Kriging::fit(&xt, &yt, &kopts).map_err(|e| ctx(e.to_string()))?;
     let kr_time = t.elapsed().as_secs_f64();
     let pce_err = relative_error(&yv, &pce.eval_many(&xv));
     let kr_err = relative_error(&yv, &kr.predict_mean_many(&xv));
@@ -363,12 +363,12 @@ fn fit_qoi(
         },
         kriging: KrigingReport {
             validation_error: kr_err,
-            loo: kr.loo,
-            kernel: kr.kernel.name(),
-            candidates: kr.candidates.clone(),
-            theta: kr.theta.clone(),
-            log_likelihood: kr.log_likelihood,
-            nugget: kr.nugget,
+            loo: kr.loo(),
+            kernel: kr.kernel().name(),
+            candidates: kr.candidates().to_vec(),
+            theta: kr.theta().to_vec(),
+            log_likelihood: kr.log_likelihood(),
+            nugget: kr.nugget(),
             sobol_mc: kr_mc,
             fit_seconds: kr_time,
         },

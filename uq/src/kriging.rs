@@ -1,9 +1,23 @@
 //! Universal Kriging (as in UQLab): full quadratic trend in the standardised inputs, Matern 5/2
 //! or 3/2 correlation with separable (product) or ellipsoidal anisotropy, a small nugget only
-//! where the correlation matrix is numerically singular, hyperparameters by maximum likelihood
-//! with a hybrid global (differential evolution) plus local (COBYLA) optimiser, and batched,
-//! parallel predictions of the mean and variance.
+//! where the correlation matrix is numerically singular, hyperparameters by maximum likelihood,
+//! and batched, parallel predictions of the mean and variance.
+//!
+//! The optimiser of the correlation lengths works on z = ln(theta) in the box of
+//! [`KrigingOptions::theta_bounds`]: a global search by differential evolution (DE/rand/1/bin,
+//! population seeded by a Latin hypercube, evaluated in parallel), then BFGS with the analytic
+//! gradient of the concentrated log-likelihood and Armijo backtracking from the best
+//! population points, on the unconstrained map z = lo + (hi - lo) sigmoid(w) of the box.
+//!
+//! Each fact is declared once: the kernel family ([`MaternFamily`] and the compile-time
+//! [`Matern`] shapes the hot loops are generic over), the trend ([`Trend`]) and the
+//! standardisation ([`Standardiser`]) serve the fit, the likelihood (`kriging_likelihood`) and
+//! the mean predictor (`kriging_mean`) alike. A [`Kriging`] model is built by one constructor,
+//! [`Kriging::with_theta`], and read through accessors, so its caches cannot drift from its
+//! hyperparameters.
 
+use crate::dense::inverse_from_cholesky;
+use crate::fastmath::exp_neg;
 use crate::kriging_likelihood as likelihood;
 use crate::kriging_mean::MeanPredictor;
 use crate::validation::relative_error;
@@ -12,6 +26,99 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
+
+/// Why a Kriging model could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum KrigingError {
+    /// The number of input rows and of responses differ.
+    LengthMismatch {
+        /// Input rows given.
+        rows: usize,
+        /// Responses given.
+        responses: usize,
+    },
+    /// Fewer than 3 samples.
+    TooFewSamples(usize),
+    /// Input rows of different or zero length.
+    RaggedRows,
+    /// A non-finite input or response (row index, from 0).
+    NonFinite {
+        /// Row of the first non-finite value.
+        row: usize,
+    },
+    /// An input that takes a single value over the training set (its index, from 0).
+    ConstantInput(usize),
+    /// A given standardisation of the wrong length or with a scale that is not positive.
+    InvalidStandardisation,
+    /// The trend has at least as many terms as there are samples.
+    TrendTooLarge {
+        /// Terms of the trend.
+        terms: usize,
+        /// Samples given.
+        samples: usize,
+    },
+    /// [`KrigingOptions::kernels`] is empty.
+    NoKernel,
+    /// [`KrigingOptions::theta_bounds`] is not 0 < lower < upper.
+    InvalidThetaBounds(f64, f64),
+    /// The correlation matrix is singular for every correlation length tried (kernel name).
+    SingularEverywhere(String),
+    /// The correlation matrix is singular at the given correlation lengths, even with the
+    /// largest nugget.
+    SingularAtTheta,
+    /// F^T R^-1 F is not positive definite (the trend columns are linearly dependent).
+    RankDeficientTrend,
+}
+
+impl std::fmt::Display for KrigingError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            KrigingError::LengthMismatch { rows, responses } => {
+                write!(f, "kriging: {rows} input rows but {responses} responses")
+            }
+            KrigingError::TooFewSamples(n) => {
+                write!(f, "kriging: at least 3 samples are needed, got {n}")
+            }
+            KrigingError::RaggedRows => write!(
+                f,
+                "kriging: all input rows must have the same, non-zero length"
+            ),
+            KrigingError::NonFinite { row } => {
+                write!(f, "kriging: the data contain non-finite values (row {row})")
+            }
+            KrigingError::ConstantInput(k) => {
+                write!(f, "kriging: input {k} is constant over the training set")
+            }
+            KrigingError::InvalidStandardisation => write!(f, "kriging: invalid standardisation"),
+            KrigingError::TrendTooLarge { terms, samples } => write!(
+                f,
+                "kriging: the quadratic trend has {terms} terms but only {samples} samples are given"
+            ),
+            KrigingError::NoKernel => write!(f, "kriging: no candidate kernel"),
+            KrigingError::InvalidThetaBounds(lo, hi) => {
+                write!(f, "kriging: invalid theta_bounds ({lo}, {hi})")
+            }
+            KrigingError::SingularEverywhere(k) => write!(
+                f,
+                "kriging: the correlation matrix of kernel {k} is singular for every tried theta"
+            ),
+            KrigingError::SingularAtTheta => {
+                write!(f, "kriging: singular correlation matrix at the given theta")
+            }
+            KrigingError::RankDeficientTrend => {
+                write!(f, "kriging: the trend matrix is rank deficient")
+            }
+        }
+    }
+}
+
+impl std::error::Error for KrigingError {}
+
+impl From<KrigingError> for String {
+    fn from(e: KrigingError) -> String {
+        e.to_string()
+    }
+}
 
 /// Matern smoothness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -26,9 +133,77 @@ impl MaternFamily {
     /// The constant c of r in terms of s = c h: sqrt 5 (5/2) or sqrt 3 (3/2).
     pub fn constant(self) -> f64 {
         match self {
-            MaternFamily::Matern52 => 5f64.sqrt(),
-            MaternFamily::Matern32 => 3f64.sqrt(),
+            MaternFamily::Matern52 => Nu52::c(),
+            MaternFamily::Matern32 => Nu32::c(),
         }
+    }
+
+    /// One-dimensional correlation r = poly(s) e^-s at s = c h (h >= 0, the distance over
+    /// the correlation length), with the exponential of the hot loops.
+    pub fn correlation(self, s: f64) -> f64 {
+        match self {
+            MaternFamily::Matern52 => Nu52::poly(s) * exp_neg(-s),
+            MaternFamily::Matern32 => Nu32::poly(s) * exp_neg(-s),
+        }
+    }
+}
+
+/// A Matern family as a compile-time parameter of the hot loops (likelihood, gradient, mean
+/// predictor): the correlation at scaled distance s = c h is poly(s) e^-s. A new family is one
+/// more implementation and one more arm where [`MaternFamily`] is matched.
+pub(crate) trait Matern {
+    /// c of s = c h.
+    fn c() -> f64;
+    /// The polynomial factor.
+    fn poly(s: f64) -> f64;
+    /// Ellipsoidal gradient: -(d r / d h) / h at s, times 1 / c^2 folded into c2 = c^2,
+    /// given e = e^-s: c^2 (1 + s) / 3 e^-s (5/2) or c^2 e^-s (3/2).
+    fn ellipsoidal_factor(c2: f64, s: f64, e: f64) -> f64;
+    /// Separable gradient: d ln r / d ln theta of the 1-D factor at s:
+    /// s^2 (1 + s) / (3 + 3 s + s^2) (5/2) or s^2 / (1 + s) (3/2).
+    fn log_derivative(s: f64) -> f64;
+}
+
+/// Matern 5/2 at compile time.
+pub(crate) struct Nu52;
+/// Matern 3/2 at compile time.
+pub(crate) struct Nu32;
+
+impl Matern for Nu52 {
+    #[inline(always)]
+    fn c() -> f64 {
+        5f64.sqrt()
+    }
+    #[inline(always)]
+    fn poly(s: f64) -> f64 {
+        1.0 + s + s * s * (1.0 / 3.0)
+    }
+    #[inline(always)]
+    fn ellipsoidal_factor(c2: f64, s: f64, e: f64) -> f64 {
+        c2 * (1.0 + s) * (1.0 / 3.0) * e
+    }
+    #[inline(always)]
+    fn log_derivative(s: f64) -> f64 {
+        s * s * (1.0 + s) / (3.0 + 3.0 * s + s * s)
+    }
+}
+
+impl Matern for Nu32 {
+    #[inline(always)]
+    fn c() -> f64 {
+        3f64.sqrt()
+    }
+    #[inline(always)]
+    fn poly(s: f64) -> f64 {
+        1.0 + s
+    }
+    #[inline(always)]
+    fn ellipsoidal_factor(c2: f64, _s: f64, e: f64) -> f64 {
+        c2 * e
+    }
+    #[inline(always)]
+    fn log_derivative(s: f64) -> f64 {
+        s * s / (1.0 + s)
     }
 }
 
@@ -51,46 +226,6 @@ pub struct Kernel {
 }
 
 impl Kernel {
-    /// One-dimensional Matern correlation at scaled distance h >= 0.
-    #[inline]
-    pub fn matern(&self, h: f64) -> f64 {
-        let s = self.family.constant() * h;
-        match self.family {
-            MaternFamily::Matern52 => (1.0 + s + s * s / 3.0) * (-s).exp(),
-            MaternFamily::Matern32 => (1.0 + s) * (-s).exp(),
-        }
-    }
-
-    /// Correlation from the coordinate differences and the inverse correlation lengths. The
-    /// separable product needs a single exponential: prod_i poly(s_i) * exp(-sum_i s_i).
-    #[inline]
-    pub fn correlation_scaled<I: Iterator<Item = f64>>(&self, diffs: I, inv_theta: &[f64]) -> f64 {
-        let (c, five) = (
-            self.family.constant(),
-            self.family == MaternFamily::Matern52,
-        );
-        match self.anisotropy {
-            Anisotropy::Separable => {
-                let mut poly = 1.0;
-                let mut sum = 0.0;
-                for (d, it) in diffs.zip(inv_theta) {
-                    let s = c * d.abs() * it;
-                    poly *= if five { 1.0 + s + s * s / 3.0 } else { 1.0 + s };
-                    sum += s;
-                }
-                poly * (-sum).exp()
-            }
-            Anisotropy::Ellipsoidal => {
-                let mut h2 = 0.0;
-                for (d, it) in diffs.zip(inv_theta) {
-                    let v = d * it;
-                    h2 += v * v;
-                }
-                self.matern(h2.sqrt())
-            }
-        }
-    }
-
     /// Short name, e.g. "Matern 5/2 separable".
     pub fn name(&self) -> String {
         format!(
@@ -107,18 +242,148 @@ impl Kernel {
     }
 }
 
-/// Full quadratic trend in standardised inputs: 1, x_i, x_i x_j (i <= j).
-pub fn quadratic_trend(x: &[f64]) -> Vec<f64> {
-    let d = x.len();
-    let mut f = Vec::with_capacity(1 + d + d * (d + 1) / 2);
-    f.push(1.0);
-    f.extend_from_slice(x);
-    for i in 0..d {
-        for j in i..d {
-            f.push(x[i] * x[j]);
+/// The regression trend of universal Kriging in standardised inputs: the full quadratic
+/// 1, x_i, x_i x_j (i <= j), in this order. Each term is a product a b of two factors (1 or an
+/// input), so that the trend matrix (a b) and the mean predictor's f(x)^T beta (beta a b,
+/// left to right) come from one list of terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Trend {
+    dims: usize,
+}
+
+impl Trend {
+    /// The full quadratic trend in `dims` inputs.
+    pub fn quadratic(dims: usize) -> Self {
+        Trend { dims }
+    }
+
+    /// Number of terms, 1 + d + d (d + 1) / 2.
+    pub fn len(&self) -> usize {
+        1 + self.dims + self.dims * (self.dims + 1) / 2
+    }
+
+    /// Never empty (the constant term).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Calls `g(term, a, b)` for every term a b at the standardised point `x`, in order.
+    #[inline(always)]
+    fn for_each_term(&self, x: &[f64], mut g: impl FnMut(usize, f64, f64)) {
+        let d = self.dims;
+        g(0, 1.0, 1.0);
+        for (i, &v) in x[..d].iter().enumerate() {
+            g(1 + i, v, 1.0);
+        }
+        let mut t = 1 + d;
+        for i in 0..d {
+            for j in i..d {
+                g(t, x[i], x[j]);
+                t += 1;
+            }
         }
     }
-    f
+
+    /// The trend values f(x) at a standardised point into `out` (length [`Trend::len`]).
+    #[inline(always)]
+    pub fn eval_into(&self, x: &[f64], out: &mut [f64]) {
+        self.for_each_term(x, |t, a, b| out[t] = a * b);
+    }
+
+    /// f(x)^T beta at a standardised point (the terms added in order).
+    #[inline(always)]
+    pub fn dot(&self, beta: &[f64], x: &[f64]) -> f64 {
+        let mut m = 0.0;
+        self.for_each_term(x, |t, a, b| {
+            m = if t == 0 {
+                beta[0] * a * b
+            } else {
+                m + beta[t] * a * b
+            }
+        });
+        m
+    }
+}
+
+/// The affine map of the physical inputs to the standardised ones, x_std = (x - shift) / scale,
+/// one shift (the QoI's input unit) and one positive scale per input.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Standardiser {
+    shift: Vec<f64>,
+    scale: Vec<f64>,
+}
+
+impl Standardiser {
+    /// The sample mean and standard deviation (n - 1 denominator) of each input of `x`
+    /// (rows of equal length, at least two).
+    pub fn from_sample(x: &[Vec<f64>]) -> Result<Self, KrigingError> {
+        let n = x.len();
+        let d = x.first().map_or(0, |r| r.len());
+        let mut shift = vec![0.0; d];
+        let mut scale = vec![0.0; d];
+        for k in 0..d {
+            let m = x.iter().map(|r| r[k]).sum::<f64>() / n as f64;
+            let v = x.iter().map(|r| (r[k] - m).powi(2)).sum::<f64>() / (n as f64 - 1.0);
+            if v.is_nan() || v <= 0.0 {
+                return Err(KrigingError::ConstantInput(k));
+            }
+            shift[k] = m;
+            scale[k] = v.sqrt();
+        }
+        Ok(Standardiser { shift, scale })
+    }
+
+    /// A given shift and scale per input (every scale finite and positive).
+    pub fn new(shift: &[f64], scale: &[f64]) -> Result<Self, KrigingError> {
+        if shift.len() != scale.len()
+            || shift.iter().any(|v| !v.is_finite())
+            || scale.iter().any(|v| !(v.is_finite() && *v > 0.0))
+        {
+            return Err(KrigingError::InvalidStandardisation);
+        }
+        Ok(Standardiser {
+            shift: shift.to_vec(),
+            scale: scale.to_vec(),
+        })
+    }
+
+    /// Number of inputs.
+    pub fn dims(&self) -> usize {
+        self.shift.len()
+    }
+
+    /// The shifts (input means for [`Standardiser::from_sample`]), physical units.
+    pub fn shift(&self) -> &[f64] {
+        &self.shift
+    }
+
+    /// The scales (input standard deviations), physical units.
+    pub fn scale(&self) -> &[f64] {
+        &self.scale
+    }
+
+    /// The standardised point of the physical point `x` into `out`.
+    #[inline(always)]
+    pub fn apply_into(&self, x: &[f64], out: &mut [f64]) {
+        for (k, o) in out.iter_mut().enumerate().take(self.shift.len()) {
+            *o = (x[k] - self.shift[k]) / self.scale[k];
+        }
+    }
+
+    /// The standardised point of the physical point `x`.
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.dims()];
+        self.apply_into(x, &mut out);
+        out
+    }
+
+    /// The physical point of the standardised point `z`.
+    pub fn restore(&self, z: &[f64]) -> Vec<f64> {
+        z.iter()
+            .enumerate()
+            .map(|(k, v)| v * self.scale[k] + self.shift[k])
+            .collect()
+    }
 }
 
 /// Options of the Kriging fit.
@@ -170,19 +435,18 @@ impl Default for KrigingOptions {
     }
 }
 
-/// Training data in standardised coordinates.
+/// Training data in standardised coordinates, with the pair differences and the trend
+/// matrix the likelihood reads, all built by one constructor.
 #[derive(Debug, Clone)]
 pub struct KrigingData {
     /// Standardised inputs (rows).
-    pub x: Vec<Vec<f64>>,
+    x: Vec<Vec<f64>>,
     /// Observations, not standardised (the QoI's unit).
-    pub y: DVector<f64>,
+    y: DVector<f64>,
     /// Trend matrix (n x p).
-    pub f: DMatrix<f64>,
-    /// Input means used for standardisation (x_std = (x - shift) / scale), one per input.
-    pub shift: Vec<f64>,
-    /// Input standard deviations used for standardisation, one per input.
-    pub scale: Vec<f64>,
+    f: DMatrix<f64>,
+    standardiser: Standardiser,
+    trend: Trend,
     /// Coordinate differences of all pairs j < i (pairs row by row), input by input
     /// (`diffs_by_input[k * pairs + pair]`), and their squares.
     pub(crate) diffs_by_input: Vec<f64>,
@@ -193,72 +457,57 @@ pub struct KrigingData {
 
 impl KrigingData {
     /// Standardises `x` (physical rows) by their sample mean and standard deviation.
-    pub fn new(x: &[Vec<f64>], y: &[f64]) -> Result<Self, String> {
+    pub fn new(x: &[Vec<f64>], y: &[f64]) -> Result<Self, KrigingError> {
         Self::build(x, y, None)
     }
 
-    /// Standardises `x` with a given shift and scale per input.
+    /// Standardises `x` with a given standardisation (e.g. another data set's).
     pub fn new_standardised(
         x: &[Vec<f64>],
         y: &[f64],
-        shift: &[f64],
-        scale: &[f64],
-    ) -> Result<Self, String> {
-        Self::build(x, y, Some((shift, scale)))
+        standardiser: &Standardiser,
+    ) -> Result<Self, KrigingError> {
+        Self::build(x, y, Some(standardiser))
     }
 
-    fn build(x: &[Vec<f64>], y: &[f64], given: Option<(&[f64], &[f64])>) -> Result<Self, String> {
+    fn build(
+        x: &[Vec<f64>],
+        y: &[f64],
+        given: Option<&Standardiser>,
+    ) -> Result<Self, KrigingError> {
         let n = x.len();
         if n != y.len() {
-            return Err(format!(
-                "kriging: {} input rows but {} responses",
-                n,
-                y.len()
-            ));
+            return Err(KrigingError::LengthMismatch {
+                rows: n,
+                responses: y.len(),
+            });
         }
         if n < 3 {
-            return Err(format!("kriging: at least 3 samples are needed, got {n}"));
+            return Err(KrigingError::TooFewSamples(n));
         }
         let d = x[0].len();
         if x.iter().any(|r| r.len() != d) || d == 0 {
-            return Err("kriging: all input rows must have the same, non-zero length".into());
+            return Err(KrigingError::RaggedRows);
         }
-        if x.iter().flatten().chain(y).any(|v| !v.is_finite()) {
-            return Err("kriging: the data contain non-finite values".into());
+        if let Some(row) =
+            (0..n).find(|&i| !(y[i].is_finite() && x[i].iter().all(|v| v.is_finite())))
+        {
+            return Err(KrigingError::NonFinite { row });
         }
-        let mut shift = vec![0.0; d];
-        let mut scale = vec![0.0; d];
-        for k in 0..d {
-            let m = x.iter().map(|r| r[k]).sum::<f64>() / n as f64;
-            let v = x.iter().map(|r| (r[k] - m).powi(2)).sum::<f64>() / (n as f64 - 1.0);
-            if v.is_nan() || v <= 0.0 {
-                return Err(format!(
-                    "kriging: input {k} is constant over the training set"
-                ));
-            }
-            shift[k] = m;
-            scale[k] = v.sqrt();
-        }
-        if let Some((s0, s1)) = given {
-            if s0.len() != d || s1.len() != d || s1.iter().any(|v| v.is_nan() || *v <= 0.0) {
-                return Err("kriging: invalid standardisation".into());
-            }
-            shift.copy_from_slice(s0);
-            scale.copy_from_slice(s1);
-        }
-        let xs: Vec<Vec<f64>> = x
-            .iter()
-            .map(|r| {
-                r.iter()
-                    .enumerate()
-                    .map(|(k, v)| (v - shift[k]) / scale[k])
-                    .collect()
-            })
-            .collect();
-        let p = quadratic_trend(&xs[0]).len();
+        let own = Standardiser::from_sample(x)?;
+        let standardiser = match given {
+            Some(s) if s.dims() != d => return Err(KrigingError::InvalidStandardisation),
+            Some(s) => s.clone(),
+            None => own,
+        };
+        let xs: Vec<Vec<f64>> = x.iter().map(|r| standardiser.apply(r)).collect();
+        let trend = Trend::quadratic(d);
+        let p = trend.len();
         let mut f = DMatrix::zeros(n, p);
+        let mut row = vec![0.0; p];
         for (i, r) in xs.iter().enumerate() {
-            for (j, v) in quadratic_trend(r).into_iter().enumerate() {
+            trend.eval_into(r, &mut row);
+            for (j, &v) in row.iter().enumerate() {
                 f[(i, j)] = v;
             }
         }
@@ -284,18 +533,56 @@ impl KrigingData {
             x: xs,
             y: DVector::from_column_slice(y),
             f,
-            shift,
-            scale,
+            standardiser,
+            trend,
         })
     }
 
-    fn dims(&self) -> usize {
-        self.shift.len()
+    /// Number of inputs.
+    pub fn dims(&self) -> usize {
+        self.standardiser.dims()
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Never empty (at least 3 samples).
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// The standardised inputs (rows).
+    pub fn x(&self) -> &[Vec<f64>] {
+        &self.x
+    }
+
+    /// The observations (the QoI's unit).
+    pub fn y(&self) -> &[f64] {
+        self.y.as_slice()
+    }
+
+    /// The trend matrix (n x p).
+    pub fn f(&self) -> &DMatrix<f64> {
+        &self.f
+    }
+
+    /// The standardisation of the inputs.
+    pub fn standardiser(&self) -> &Standardiser {
+        &self.standardiser
+    }
+
+    /// The trend.
+    pub fn trend(&self) -> Trend {
+        self.trend
     }
 }
 
 /// Generalised least squares quantities at fixed hyperparameters.
 struct Gls {
+    /// Cholesky factor of R + nugget I, flat row-major lower (the likelihood's layout).
+    l: Vec<f64>,
     chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     beta: DVector<f64>,
     sigma2: f64,
@@ -314,9 +601,10 @@ fn gls(
         if !likelihood::evaluate(data, kernel, theta, nugget0, max_nugget, w) {
             return None;
         }
-        let n = data.x.len();
+        let n = data.len();
         let l = DMatrix::from_fn(n, n, |i, j| if j <= i { w.l[i * n + j] } else { 0.0 });
         Some(Gls {
+            l: w.l[..n * n].to_vec(),
             chol: nalgebra::Cholesky::pack_dirty(l),
             beta: DVector::from_column_slice(&w.beta),
             sigma2: w.sigma2,
@@ -368,14 +656,19 @@ fn bfgs_local(
     data: &KrigingData,
     kernel: &Kernel,
     z0: &[f64],
-    lo: f64,
-    hi: f64,
+    lo: &[f64],
+    hi: &[f64],
     opts: &KrigingOptions,
 ) -> Option<(Vec<f64>, f64)> {
     let d = z0.len();
-    let span = hi - lo;
+    let span: Vec<f64> = hi.iter().zip(lo).map(|(h, l)| h - l).collect();
     let sig = |w: f64| 1.0 / (1.0 + (-w).exp());
-    let to_z = |w: &[f64]| -> Vec<f64> { w.iter().map(|&v| lo + span * sig(v)).collect() };
+    let to_z = |w: &[f64]| -> Vec<f64> {
+        w.iter()
+            .enumerate()
+            .map(|(k, &v)| lo[k] + span[k] * sig(v))
+            .collect()
+    };
     // objective (negative log-likelihood) and gradient in w
     let eval = |w: &[f64]| -> Option<(f64, Vec<f64>)> {
         let z = to_z(w);
@@ -383,17 +676,19 @@ fn bfgs_local(
         let g = w
             .iter()
             .zip(&gz)
-            .map(|(&v, &gk)| {
+            .enumerate()
+            .map(|(k, (&v, &gk))| {
                 let sv = sig(v);
-                -gk * span * sv * (1.0 - sv)
+                -gk * span[k] * sv * (1.0 - sv)
             })
             .collect();
         Some((-ll, g))
     };
     let mut w: Vec<f64> = z0
         .iter()
-        .map(|&z| {
-            let p = ((z - lo) / span).clamp(1e-4, 1.0 - 1e-4);
+        .enumerate()
+        .map(|(k, &z)| {
+            let p = ((z - lo[k]) / span[k]).clamp(1e-4, 1.0 - 1e-4);
             (p / (1.0 - p)).ln()
         })
         .collect();
@@ -469,34 +764,26 @@ fn bfgs_local(
     Some((to_z(&w), -f))
 }
 
-/// A fitted universal Kriging model.
+/// A fitted universal Kriging model, built by [`Kriging::with_theta`] (which
+/// [`Kriging::fit`] calls) and read through accessors.
 #[derive(Debug, Clone)]
 pub struct Kriging {
-    /// The training data, in standardised coordinates.
-    pub data: KrigingData,
-    /// The selected kernel (smallest LOO error among the candidates).
-    pub kernel: Kernel,
-    /// Correlation lengths in standardised input units.
-    pub theta: Vec<f64>,
-    /// Trend coefficients (quadratic trend in standardised inputs).
-    pub beta: Vec<f64>,
-    /// Process variance (units of y squared).
-    pub sigma2: f64,
-    /// Nugget actually used (relative to the process variance).
-    pub nugget: f64,
-    /// Maximised concentrated log-likelihood.
-    pub log_likelihood: f64,
-    /// Leave-one-out error (sum of squared LOO residuals / sum of squared deviations of y).
-    pub loo: f64,
-    /// For every candidate kernel tried: (name, log-likelihood, LOO error).
-    pub candidates: Vec<(String, f64, f64)>,
-    gamma: DVector<f64>,
+    data: KrigingData,
+    kernel: Kernel,
+    theta: Vec<f64>,
+    beta: Vec<f64>,
+    sigma2: f64,
+    nugget: f64,
+    log_likelihood: f64,
+    loo: f64,
+    candidates: Vec<(String, f64, f64)>,
+    /// Cholesky factor of R + nugget I.
     chol_l: DMatrix<f64>,
     /// Cholesky factor of F^T R^-1 F (for the variance).
     chol_ftrf: DMatrix<f64>,
     /// R^-1 F (n x p).
     rinv_f: DMatrix<f64>,
-    /// the mean predictor in its fast layout
+    /// the mean predictor in its fast layout, with gamma = R^-1 (y - F beta)
     mean: MeanPredictor,
 }
 
@@ -579,11 +866,11 @@ pub fn optimise_theta(
     data: &KrigingData,
     kernel: &Kernel,
     opts: &KrigingOptions,
-) -> Result<(Vec<f64>, f64), String> {
+) -> Result<(Vec<f64>, f64), KrigingError> {
     let d = data.dims();
     let (lo, hi) = opts.theta_bounds;
     if !(lo > 0.0 && hi > lo) {
-        return Err(format!("kriging: invalid theta_bounds ({lo}, {hi})"));
+        return Err(KrigingError::InvalidThetaBounds(lo, hi));
     }
     let lower = vec![lo.ln(); d];
     let upper = vec![hi.ln(); d];
@@ -602,7 +889,10 @@ pub fn optimise_theta(
     } else {
         opts.population
     };
-    let start = vec![vec![0.0; d], vec![3f64.ln().min(upper[0]); d]];
+    let start = vec![
+        vec![0.0; d],
+        upper.iter().map(|u| 3f64.ln().min(*u)).collect(),
+    ];
     let (pop_all, val_all) = differential_evolution(
         &cost,
         &lower,
@@ -626,7 +916,7 @@ pub fn optimise_theta(
         .collect();
     let locals: Vec<Option<(Vec<f64>, f64)>> = starts
         .par_iter()
-        .map(|z| bfgs_local(data, kernel, z, lower[0], upper[0], opts))
+        .map(|z| bfgs_local(data, kernel, z, &lower, &upper, opts))
         .collect();
     let (mut z, mut v) = (z0, v0);
     for (zl, ll) in locals.into_iter().flatten() {
@@ -636,10 +926,7 @@ pub fn optimise_theta(
         }
     }
     if v >= 1e299 {
-        return Err(format!(
-            "kriging: the correlation matrix of kernel {} is singular for every tried theta",
-            kernel.name()
-        ));
+        return Err(KrigingError::SingularEverywhere(kernel.name()));
     }
     Ok((z.iter().map(|v| v.exp()).collect(), -v))
 }
@@ -647,17 +934,16 @@ pub fn optimise_theta(
 impl Kriging {
     /// Fits universal Kriging to physical inputs `x` (rows) and responses `y`, trying every
     /// kernel of `opts` and keeping the one with the smallest leave-one-out error.
-    pub fn fit(x: &[Vec<f64>], y: &[f64], opts: &KrigingOptions) -> Result<Kriging, String> {
+    pub fn fit(x: &[Vec<f64>], y: &[f64], opts: &KrigingOptions) -> Result<Kriging, KrigingError> {
         let data = KrigingData::new(x, y)?;
-        if data.f.ncols() >= data.x.len() {
-            return Err(format!(
-                "kriging: the quadratic trend has {} terms but only {} samples are given",
-                data.f.ncols(),
-                data.x.len()
-            ));
+        if data.trend.len() >= data.len() {
+            return Err(KrigingError::TrendTooLarge {
+                terms: data.trend.len(),
+                samples: data.len(),
+            });
         }
         if opts.kernels.is_empty() {
-            return Err("kriging: no candidate kernel".into());
+            return Err(KrigingError::NoKernel);
         }
         let mut best: Option<Kriging> = None;
         let mut cands = Vec::new();
@@ -674,31 +960,37 @@ impl Kriging {
         Ok(b)
     }
 
-    /// Builds the predictor at given correlation lengths (standardised units).
+    /// Builds the predictor at given correlation lengths (standardised units): the GLS trend,
+    /// the ML variance, the weights of the mean predictor, the factors of the variance and the
+    /// leave-one-out error.
     pub fn with_theta(
         data: KrigingData,
         kernel: Kernel,
         theta: Vec<f64>,
         nugget: f64,
         max_nugget: f64,
-    ) -> Result<Kriging, String> {
-        let g = gls(&data, &kernel, &theta, nugget, max_nugget)
-            .ok_or_else(|| "kriging: singular correlation matrix at the given theta".to_string())?;
+    ) -> Result<Kriging, KrigingError> {
+        let g =
+            gls(&data, &kernel, &theta, nugget, max_nugget).ok_or(KrigingError::SingularAtTheta)?;
         let resid = &data.y - &data.f * &g.beta;
         let gamma = g.chol.solve(&resid);
         let rinv_f = g.chol.solve(&data.f);
-        let ftrf = data.f.transpose() * &rinv_f;
-        let chol_ftrf = ftrf
-            .cholesky()
-            .ok_or_else(|| "kriging: the trend matrix is rank deficient".to_string())?
-            .l();
+        let ftrf = nalgebra::Cholesky::new(data.f.transpose() * &rinv_f)
+            .ok_or(KrigingError::RankDeficientTrend)?;
         // leave-one-out residuals (Dubrule 1983): e = Q y / diag(Q),
-        // Q = R^-1 - R^-1 F (F^T R^-1 F)^-1 F^T R^-1
-        let n = data.x.len();
-        let rinv = g.chol.inverse();
-        let ftrf_chol = nalgebra::Cholesky::new(data.f.transpose() * &rinv_f)
-            .ok_or_else(|| "kriging: the trend matrix is rank deficient".to_string())?;
-        let q = &rinv - &rinv_f * ftrf_chol.solve(&rinv_f.transpose());
+        // Q = R^-1 - R^-1 F (F^T R^-1 F)^-1 F^T R^-1, R^-1 from the likelihood's factor
+        let n = data.len();
+        let mut scratch = vec![0.0; n * n];
+        let mut lower = vec![0.0; n * n];
+        inverse_from_cholesky(&g.l, n, &mut scratch, &mut lower);
+        let rinv = DMatrix::from_fn(n, n, |i, j| {
+            if j <= i {
+                lower[i * n + j]
+            } else {
+                lower[j * n + i]
+            }
+        });
+        let q = &rinv - &rinv_f * ftrf.solve(&rinv_f.transpose());
         let qy = &q * &data.y;
         let ym = data.y.mean();
         let mut num = 0.0;
@@ -707,37 +999,68 @@ impl Kriging {
             num += (qy[i] / q[(i, i)]).powi(2);
             den += (data.y[i] - ym).powi(2);
         }
+        let loo = num / den;
+        let mean = MeanPredictor::new(&kernel, &data, &theta, g.beta.as_slice(), gamma.as_slice());
         Ok(Kriging {
             kernel,
             beta: g.beta.iter().copied().collect(),
             sigma2: g.sigma2,
             nugget: g.nugget,
             log_likelihood: g.log_likelihood,
-            loo: num / den,
-            candidates: vec![(kernel.name(), g.log_likelihood, num / den)],
+            loo,
+            candidates: vec![(kernel.name(), g.log_likelihood, loo)],
             chol_l: g.chol.l(),
-            chol_ftrf,
+            chol_ftrf: ftrf.l(),
             rinv_f,
-            mean: MeanPredictor::new(
-                &kernel,
-                &data.x,
-                &data.shift,
-                &data.scale,
-                &theta,
-                g.beta.as_slice(),
-                gamma.as_slice(),
-            ),
-            gamma,
+            mean,
             theta,
             data,
         })
     }
 
-    fn standardise(&self, x: &[f64]) -> Vec<f64> {
-        x.iter()
-            .enumerate()
-            .map(|(k, v)| (v - self.data.shift[k]) / self.data.scale[k])
-            .collect()
+    /// The training data, in standardised coordinates.
+    pub fn data(&self) -> &KrigingData {
+        &self.data
+    }
+
+    /// The selected kernel (smallest LOO error among the candidates).
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Correlation lengths in standardised input units.
+    pub fn theta(&self) -> &[f64] {
+        &self.theta
+    }
+
+    /// Trend coefficients (in the order of [`Trend`], the QoI's unit).
+    pub fn beta(&self) -> &[f64] {
+        &self.beta
+    }
+
+    /// Process variance (units of y squared).
+    pub fn sigma2(&self) -> f64 {
+        self.sigma2
+    }
+
+    /// Nugget actually used (relative to the process variance).
+    pub fn nugget(&self) -> f64 {
+        self.nugget
+    }
+
+    /// Maximised concentrated log-likelihood.
+    pub fn log_likelihood(&self) -> f64 {
+        self.log_likelihood
+    }
+
+    /// Leave-one-out error (sum of squared LOO residuals / sum of squared deviations of y).
+    pub fn loo(&self) -> f64 {
+        self.loo
+    }
+
+    /// For every candidate kernel tried: (name, log-likelihood, LOO error).
+    pub fn candidates(&self) -> &[(String, f64, f64)] {
+        &self.candidates
     }
 
     /// Prediction mean at one physical point.
@@ -746,19 +1069,15 @@ impl Kriging {
     }
 
     /// Prediction mean and variance (units of y and y^2) at one physical point, including the
-    /// trend-estimation term of universal Kriging.
+    /// trend-estimation term of universal Kriging; the mean is [`Kriging::predict_mean`]'s.
     pub fn predict(&self, x: &[f64]) -> (f64, f64) {
-        let xs = self.standardise(x);
-        let f = DVector::from_vec(quadratic_trend(&xs));
-        let inv: Vec<f64> = self.theta.iter().map(|t| 1.0 / t).collect();
-        let r = DVector::from_iterator(
-            self.data.x.len(),
-            self.data.x.iter().map(|xi| {
-                self.kernel
-                    .correlation_scaled(xs.iter().zip(xi).map(|(a, b)| a - b), &inv)
-            }),
-        );
-        let mean = f.dot(&DVector::from_column_slice(&self.beta)) + r.dot(&self.gamma);
+        let n = self.data.len();
+        let mut r = vec![0.0; n];
+        let mean = self.mean.predict_with_correlations(x, &mut r);
+        let r = DVector::from_vec(r);
+        let xs = self.data.standardiser.apply(x);
+        let mut f = DVector::zeros(self.data.trend.len());
+        self.data.trend.eval_into(&xs, f.as_mut_slice());
         let v = self
             .chol_l
             .solve_lower_triangular(&r)
@@ -854,12 +1173,7 @@ mod tests {
         let k = kernels()[0];
         let theta = vec![1.5, 0.8, 2.0];
         let m = Kriging::with_theta(d.clone(), k, theta.clone(), 1e-10, 1e-10).unwrap();
-        let phys = |r: &[f64]| -> Vec<f64> {
-            r.iter()
-                .enumerate()
-                .map(|(j, v)| v * d.scale[j] + d.shift[j])
-                .collect()
-        };
+        let phys = |r: &[f64]| d.standardiser().restore(r);
         for (i, r) in d.x.iter().enumerate().take(5) {
             let (mu, var) = m.predict(&phys(r));
             assert!(
@@ -868,7 +1182,8 @@ mod tests {
                 d.y[i]
             );
             assert!(var < 1e-6 * m.sigma2);
-            assert!((m.predict_mean(&phys(r)) - mu).abs() < 1e-9 * d.y.amax());
+            // one mean predictor: predict's mean is predict_mean's, bit for bit
+            assert_eq!(m.predict_mean(&phys(r)).to_bits(), mu.to_bits());
         }
         // brute-force leave-one-out with the same theta (trend re-estimated each time)
         let n = d.x.len();
@@ -879,7 +1194,7 @@ mod tests {
             let yk: Vec<f64> = keep.iter().map(|&i| d.y[i]).collect();
             let mut dk = KrigingData::new(&xk, &yk).unwrap();
             // keep the full-data standardisation so that theta means the same
-            dk = KrigingData::new_standardised(&xk, &yk, &d.shift, &d.scale).unwrap_or(dk);
+            dk = KrigingData::new_standardised(&xk, &yk, d.standardiser()).unwrap_or(dk);
             let mk = Kriging::with_theta(dk, k, theta.clone(), 1e-10, 1e-10).unwrap();
             num += (mk.predict_mean(&phys(&d.x[out])) - d.y[out]).powi(2);
         }

@@ -7,7 +7,7 @@
 
 use crate::dense::{back_solve, cholesky_in_place, forward_solve_many, inverse_from_cholesky};
 use crate::fastmath::{dot, exp_neg, sum_lanes};
-use crate::kriging::{Anisotropy, Kernel, KrigingData, MaternFamily};
+use crate::kriging::{Anisotropy, Kernel, KrigingData, Matern, MaternFamily, Nu32, Nu52};
 use multiversion::multiversion;
 use std::cell::RefCell;
 
@@ -42,8 +42,8 @@ pub(crate) fn with_workspace<T>(f: impl FnOnce(&mut Workspace) -> T) -> T {
     WORK.with(|w| f(&mut w.borrow_mut()))
 }
 
-/// Correlation of every pair and, for the ellipsoidal kernel, the factor
-/// c^2 (1 + s) / 3 e^-s (5/2) or c^2 e^-s (3/2) of its derivative.
+/// Correlation of every pair and, for the ellipsoidal kernel, the factor of its derivative
+/// ([`Matern::ellipsoidal_factor`]).
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
 fn pair_correlations(
     data: &KrigingData,
@@ -52,9 +52,22 @@ fn pair_correlations(
     corr: &mut [f64],
     aux: &mut [f64],
 ) {
+    match kernel.family {
+        MaternFamily::Matern52 => pair_correlations_of::<Nu52>(data, kernel, theta, corr, aux),
+        MaternFamily::Matern32 => pair_correlations_of::<Nu32>(data, kernel, theta, corr, aux),
+    }
+}
+
+#[inline(always)]
+fn pair_correlations_of<M: Matern>(
+    data: &KrigingData,
+    kernel: &Kernel,
+    theta: &[f64],
+    corr: &mut [f64],
+    aux: &mut [f64],
+) {
     let pairs = corr.len();
-    let c = kernel.family.constant();
-    let five = kernel.family == MaternFamily::Matern52;
+    let c = M::c();
     corr.fill(0.0);
     match kernel.anisotropy {
         Anisotropy::Ellipsoidal => {
@@ -69,13 +82,8 @@ fn pair_correlations(
             for (r, x) in corr.iter_mut().zip(aux.iter_mut()) {
                 let s = r.sqrt();
                 let e = exp_neg(-s);
-                if five {
-                    *r = (1.0 + s + s * s * (1.0 / 3.0)) * e;
-                    *x = c2 * (1.0 + s) * (1.0 / 3.0) * e;
-                } else {
-                    *r = (1.0 + s) * e;
-                    *x = c2 * e;
-                }
+                *r = M::poly(s) * e;
+                *x = M::ellipsoidal_factor(c2, s, e);
             }
         }
         Anisotropy::Separable => {
@@ -86,11 +94,7 @@ fn pair_correlations(
                 let col = &data.diffs_by_input[k * pairs..(k + 1) * pairs];
                 for ((a, p), &dk) in corr.iter_mut().zip(aux.iter_mut()).zip(col) {
                     let s = dk.abs() * ck;
-                    *p *= if five {
-                        1.0 + s + s * s * (1.0 / 3.0)
-                    } else {
-                        1.0 + s
-                    };
+                    *p *= M::poly(s);
                     *a += s;
                 }
             }
@@ -112,8 +116,8 @@ pub(crate) fn evaluate(
     max_nugget: f64,
     work: &mut Workspace,
 ) -> bool {
-    let n = data.x.len();
-    let p = data.f.ncols();
+    let n = data.len();
+    let p = data.trend().len();
     let pairs = n * (n - 1) / 2;
     work.corr.resize(pairs, 0.0);
     work.aux.resize(pairs, 0.0);
@@ -184,7 +188,7 @@ pub(crate) fn gradient(
     theta: &[f64],
     work: &mut Workspace,
 ) -> Vec<f64> {
-    let n = data.x.len();
+    let n = data.len();
     let pairs = n * (n - 1) / 2;
     work.alpha.clear();
     work.alpha.extend_from_slice(&work.resid);
@@ -203,7 +207,6 @@ pub(crate) fn gradient(
         }
     }
     let c = kernel.family.constant();
-    let five = kernel.family == MaternFamily::Matern52;
     match kernel.anisotropy {
         Anisotropy::Ellipsoidal => {
             for (w, &x) in wq.iter_mut().zip(&work.aux) {
@@ -227,7 +230,7 @@ pub(crate) fn gradient(
                         wq,
                         &data.diffs_by_input[k * pairs..(k + 1) * pairs],
                         c / t,
-                        five,
+                        kernel.family,
                     )
                 })
                 .collect()
@@ -236,20 +239,21 @@ pub(crate) fn gradient(
 }
 
 /// sum_q w_q f(s_q), s_q = ck |d_q|, f the relative derivative of the 1-D Matern factor
-/// with respect to ln theta: s^2 (1 + s) / (3 + 3 s + s^2) (5/2) or s^2 / (1 + s) (3/2).
+/// with respect to ln theta ([`Matern::log_derivative`]).
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
-fn separable_term(w: &[f64], d: &[f64], ck: f64, five: bool) -> f64 {
+fn separable_term(w: &[f64], d: &[f64], ck: f64, family: MaternFamily) -> f64 {
+    match family {
+        MaternFamily::Matern52 => separable_term_of::<Nu52>(w, d, ck),
+        MaternFamily::Matern32 => separable_term_of::<Nu32>(w, d, ck),
+    }
+}
+
+#[inline(always)]
+fn separable_term_of<M: Matern>(w: &[f64], d: &[f64], ck: f64) -> f64 {
     let mut lanes = [0.0; 8];
     let (wc, dc) = (w.chunks_exact(8), d.chunks_exact(8));
     let mut tail = 0.0;
-    let f = |dq: f64| {
-        let s = dq.abs() * ck;
-        if five {
-            s * s * (1.0 + s) / (3.0 + 3.0 * s + s * s)
-        } else {
-            s * s / (1.0 + s)
-        }
-    };
+    let f = |dq: f64| M::log_derivative(dq.abs() * ck);
     for (&wq, &dq) in wc.remainder().iter().zip(dc.remainder()) {
         tail += wq * f(dq);
     }

@@ -4,17 +4,19 @@
 //! vectorised exponential per training point, without a division; no allocation per point.
 
 use crate::fastmath::{dot_lanes, exp_neg};
-use crate::kriging::{Anisotropy, Kernel, MaternFamily};
+use crate::kriging::{
+    Anisotropy, Kernel, KrigingData, Matern, MaternFamily, Nu32, Nu52, Standardiser, Trend,
+};
 use multiversion::multiversion;
 
 /// What the mean predictor needs from a fitted Kriging model.
 #[derive(Debug, Clone)]
 pub(crate) struct MeanPredictor {
-    five: bool,
+    family: MaternFamily,
     ellipsoidal: bool,
-    /// standardisation of the physical inputs
-    shift: Vec<f64>,
-    scale: Vec<f64>,
+    /// standardisation of the physical inputs (the training data's)
+    standardiser: Standardiser,
+    trend: Trend,
     /// c / theta_k
     w: Vec<f64>,
     /// training inputs in kernel units: input k at cols[k * n..(k + 1) * n]
@@ -24,17 +26,16 @@ pub(crate) struct MeanPredictor {
 }
 
 impl MeanPredictor {
-    /// From the standardised training inputs (rows), correlation lengths, trend coefficients
-    /// (quadratic trend in the order of `quadratic_trend`) and weights gamma = R^-1 (y - F beta).
+    /// From the training data, the correlation lengths, the trend coefficients and the
+    /// weights gamma = R^-1 (y - F beta).
     pub(crate) fn new(
         kernel: &Kernel,
-        x: &[Vec<f64>],
-        shift: &[f64],
-        scale: &[f64],
+        data: &KrigingData,
         theta: &[f64],
         beta: &[f64],
         gamma: &[f64],
     ) -> Self {
+        let x = data.x();
         let c = kernel.family.constant();
         let w: Vec<f64> = theta.iter().map(|t| c / t).collect();
         let cols = (0..w.len())
@@ -43,10 +44,10 @@ impl MeanPredictor {
             .map(|(i, v)| v * w[i / x.len()])
             .collect();
         MeanPredictor {
-            five: kernel.family == MaternFamily::Matern52,
+            family: kernel.family,
             ellipsoidal: kernel.anisotropy == Anisotropy::Ellipsoidal,
-            shift: shift.to_vec(),
-            scale: scale.to_vec(),
+            standardiser: data.standardiser().clone(),
+            trend: data.trend(),
             w,
             cols,
             beta: beta.to_vec(),
@@ -71,20 +72,30 @@ impl MeanPredictor {
         self.predict_into(&[x.to_vec()], &mut out, &mut Vec::new());
         out[0]
     }
+
+    /// Mean at one physical point, and the correlations r(x, x_j) with every training point
+    /// into `r` (length n), as the mean used them.
+    pub(crate) fn predict_with_correlations(&self, x: &[f64], r: &mut [f64]) -> f64 {
+        let mut scratch = vec![0.0; self.scratch_len()];
+        let mut out = [0.0];
+        predict_block(self, &[x.to_vec()], &mut out, &mut scratch);
+        r.copy_from_slice(&scratch[..self.gamma.len()]);
+        out[0]
+    }
 }
 
 #[multiversion(targets("x86_64+avx2+avx512f", "x86_64+avx2"))]
 fn predict_block(m: &MeanPredictor, x: &[Vec<f64>], out: &mut [f64], scratch: &mut [f64]) {
-    match (m.ellipsoidal, m.five) {
-        (true, true) => predict_points::<true, true>(m, x, out, scratch),
-        (true, false) => predict_points::<true, false>(m, x, out, scratch),
-        (false, true) => predict_points::<false, true>(m, x, out, scratch),
-        (false, false) => predict_points::<false, false>(m, x, out, scratch),
+    match (m.ellipsoidal, m.family) {
+        (true, MaternFamily::Matern52) => predict_points::<true, Nu52>(m, x, out, scratch),
+        (true, MaternFamily::Matern32) => predict_points::<true, Nu32>(m, x, out, scratch),
+        (false, MaternFamily::Matern52) => predict_points::<false, Nu52>(m, x, out, scratch),
+        (false, MaternFamily::Matern32) => predict_points::<false, Nu32>(m, x, out, scratch),
     }
 }
 
 #[inline(always)]
-fn predict_points<const ELL: bool, const FIVE: bool>(
+fn predict_points<const ELL: bool, M: Matern>(
     m: &MeanPredictor,
     x: &[Vec<f64>],
     out: &mut [f64],
@@ -96,41 +107,19 @@ fn predict_points<const ELL: bool, const FIVE: bool>(
     let (poly, rest) = rest.split_at_mut(n);
     let (xs, p) = rest.split_at_mut(d);
     for (o, r) in out.iter_mut().zip(x) {
+        m.standardiser.apply_into(r, xs);
         for k in 0..d {
-            xs[k] = (r[k] - m.shift[k]) / m.scale[k];
             p[k] = xs[k] * m.w[k];
         }
-        // quadratic trend 1, x_i, x_i x_j (i <= j)
-        let mut mean = m.beta[0];
-        let mut t = 1;
-        for &v in xs.iter() {
-            mean += m.beta[t] * v;
-            t += 1;
-        }
-        for i in 0..d {
-            for j in i..d {
-                mean += m.beta[t] * xs[i] * xs[j];
-                t += 1;
-            }
-        }
-        kernel_values::<ELL, FIVE>(&m.cols, p, acc, poly);
+        let mean = m.trend.dot(&m.beta, xs);
+        kernel_values::<ELL, M>(&m.cols, p, acc, poly);
         *o = mean + dot_lanes(&m.gamma, acc);
-    }
-}
-
-/// Matern polynomial factor at scaled distance s.
-#[inline(always)]
-fn matern_poly<const FIVE: bool>(s: f64) -> f64 {
-    if FIVE {
-        1.0 + s + s * s * (1.0 / 3.0)
-    } else {
-        1.0 + s
     }
 }
 
 /// acc[j] = r(p, x_j) for every training point (p and `cols` in kernel units).
 #[inline(always)]
-fn kernel_values<const ELL: bool, const FIVE: bool>(
+fn kernel_values<const ELL: bool, M: Matern>(
     cols: &[f64],
     p: &[f64],
     acc: &mut [f64],
@@ -147,7 +136,7 @@ fn kernel_values<const ELL: bool, const FIVE: bool>(
         }
         for a in acc.iter_mut() {
             let s = a.sqrt();
-            *a = matern_poly::<FIVE>(s) * exp_neg(-s);
+            *a = M::poly(s) * exp_neg(-s);
         }
     } else {
         poly.fill(1.0);
@@ -158,7 +147,7 @@ fn kernel_values<const ELL: bool, const FIVE: bool>(
                 .zip(&cols[k * n..(k + 1) * n])
             {
                 let s = (pk - xj).abs();
-                *q *= matern_poly::<FIVE>(s);
+                *q *= M::poly(s);
                 *a += s;
             }
         }

@@ -49,18 +49,18 @@ fn kernels() -> Vec<Kernel> {
 /// every candidate).
 fn model_numbers(m: &Kriging) -> Vec<(String, Vec<f64>)> {
     let mut cands = Vec::new();
-    for (_, ll, loo) in &m.candidates {
+    for (_, ll, loo) in m.candidates() {
         cands.extend([*ll, *loo]);
     }
     vec![
-        ("theta".into(), m.theta.clone()),
-        ("beta".into(), m.beta.clone()),
+        ("theta".into(), m.theta().to_vec()),
+        ("beta".into(), m.beta().to_vec()),
         (
             "sigma2 nugget loglik".into(),
-            vec![m.sigma2, m.nugget, m.log_likelihood],
+            vec![m.sigma2(), m.nugget(), m.log_likelihood()],
         ),
-        ("loo".into(), vec![m.loo]),
-        (format!("candidates {}", m.kernel.name()), cands),
+        ("loo".into(), vec![m.loo()]),
+        (format!("candidates {}", m.kernel().name()), cands),
     ]
 }
 
