@@ -5,10 +5,10 @@
 
 use crate::input::{Inputs, Marginal};
 use crate::kde::{Density, kde, kde_nonnegative};
-use crate::kriging::{Kriging, KrigingOptions};
+use crate::kriging::{Kriging, KrigingError, KrigingOptions, Trend};
 use crate::pce::{Pce, PceOptions, SobolIndices};
 use crate::plots::{DensityPanel, Histogram, SobolBars};
-use crate::results::{CampaignResults, QoiSpec, check_columns, read_results};
+use crate::results::{CampaignResults, MIN_OK_RUNS, QoiSpec, check_columns, read_results_needing};
 use crate::sobol_mc::{SobolMc, SobolMcOptions, sobol_indices};
 use crate::validation::{relative_error, split_indices, take};
 use serde::Serialize;
@@ -48,6 +48,10 @@ pub struct SurrogateArgs {
     pub sobol_samples: usize,
     /// Bootstrap replicates of the Monte Carlo Sobol' intervals.
     pub bootstrap: usize,
+    /// Most training runs of the Kriging fit ([`MAX_KRIGING_RUNS`]); more are subsampled.
+    pub max_kriging_runs: usize,
+    /// Most training runs of the PCE fit ([`MAX_PCE_RUNS`]); more are subsampled.
+    pub max_pce_runs: usize,
     /// Draw the figures.
     pub figures: bool,
     /// Print the summary to stdout.
@@ -71,10 +75,141 @@ impl SurrogateArgs {
             density_grid: 512,
             sobol_samples: 10_000,
             bootstrap: 200,
+            max_kriging_runs: MAX_KRIGING_RUNS,
+            max_pce_runs: MAX_PCE_RUNS,
             figures: true,
             print: true,
         }
     }
+}
+
+/// Fewest validation runs of the split.
+pub const MIN_VALIDATION_RUNS: usize = 5;
+/// Fewest bootstrap replicates of the Monte Carlo Sobol' intervals: the ends of a 95 %
+/// percentile interval need a handful of replicates on either side of the estimate (0 or 1
+/// replicate gives an interval of zero width).
+pub const MIN_BOOTSTRAP: usize = 10;
+/// Most bootstrap replicates (each one re-estimates every index from the base sample).
+pub const MAX_BOOTSTRAP: usize = 10_000;
+/// Most surrogate samples for the densities (each a row of the inputs in memory).
+pub const MAX_DENSITY_SAMPLES: usize = 10_000_000;
+/// Fewest and most base samples of the Monte Carlo Sobol' estimation (the model is evaluated
+/// at (2 d + 2) times as many points).
+pub const SOBOL_SAMPLES: (usize, usize) = (10, 200_000);
+/// Most training runs of the Kriging fit. Its cost grows as n^3 (one Cholesky factorisation
+/// of the n x n correlation matrix per likelihood evaluation, a few hundred evaluations per
+/// kernel) and its memory as n^2 d (the pair differences, n x n buffers per thread).
+/// Measured by examples/surrogate_cost.rs on the six-input campaign shape (two kernels, 2
+/// threads on the shared 2-core machine, load about 13): 100 runs 0.34 s, 200 runs 1.3 s,
+/// 400 runs 10.9 s, 800 runs 120 s (the 2,000 runs took 256 s on a quiet machine).
+/// At 500 runs a fit takes about 20 s under that load, a few seconds on a quiet machine,
+/// and the paper's campaigns (160 training runs) are far below. Beyond the bound the Kriging
+/// is fitted on a seeded subsample of the training runs (validated on all the validation
+/// runs), said in the report's notes.
+pub const MAX_KRIGING_RUNS: usize = 500;
+/// Most training runs of the sparse PCE. LARS costs about n P^2 for a candidate basis of P
+/// terms, and larger n admit larger candidate bases (up to
+/// [`crate::pce::PceOptions::max_basis_size`], 6000 terms, an n x P design of 8 n P bytes),
+/// so the fit also grows about as n^3: measured as above, 100 runs 0.02 s, 400 runs 0.9 s,
+/// 800 runs 13 s, 1,600 runs 107 s. At 1,000 runs a fit takes about 25 s under that load.
+/// Beyond the bound the PCE is fitted on a seeded subsample of the training runs.
+pub const MAX_PCE_RUNS: usize = 1000;
+
+impl SurrogateArgs {
+    /// Checks every argument that needs no data (before the results file is read).
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.train_fraction > 0.0 && self.train_fraction < 1.0) {
+            return Err(format!(
+                "surrogate: train_fraction must be in (0, 1), got {}",
+                self.train_fraction
+            ));
+        }
+        if !(1000..=MAX_DENSITY_SAMPLES).contains(&self.density_samples) {
+            return Err(format!(
+                "surrogate: density_samples must be in [1000, {MAX_DENSITY_SAMPLES}], got {}",
+                self.density_samples
+            ));
+        }
+        crate::kde::check_grid_points(self.density_grid).map_err(|_| {
+            format!(
+                "surrogate: density_grid must be in [{}, {}], got {}",
+                crate::kde::MIN_GRID_POINTS,
+                crate::kde::MAX_GRID_POINTS,
+                self.density_grid
+            )
+        })?;
+        let (lo, hi) = SOBOL_SAMPLES;
+        if !(lo..=hi).contains(&self.sobol_samples) {
+            return Err(format!(
+                "surrogate: sobol_samples must be in [{lo}, {hi}], got {}",
+                self.sobol_samples
+            ));
+        }
+        if !(MIN_BOOTSTRAP..=MAX_BOOTSTRAP).contains(&self.bootstrap) {
+            return Err(format!(
+                "surrogate: bootstrap must be in [{MIN_BOOTSTRAP}, {MAX_BOOTSTRAP}], got {} (the 95 % intervals of the Sobol' indices are percentiles of the replicates; with fewer they collapse)",
+                self.bootstrap
+            ));
+        }
+        let terms = Trend::quadratic(self.inputs.dim()).len();
+        if self.max_kriging_runs <= terms || self.max_pce_runs <= terms {
+            return Err(format!(
+                "surrogate: max_kriging_runs ({}) and max_pce_runs ({}) must exceed the {terms} terms of the quadratic trend in {} inputs",
+                self.max_kriging_runs,
+                self.max_pce_runs,
+                self.inputs.dim()
+            ));
+        }
+        minimum_runs(self.inputs.dim(), self.train_fraction).map(|_| ())
+    }
+}
+
+/// Fewest ok runs the surrogates need with `dims` inputs at `train_fraction`: a training
+/// split with more runs than the quadratic Kriging trend has terms, and at least
+/// [`MIN_VALIDATION_RUNS`] validation runs (the split of [`split_indices`]); never below
+/// [`MIN_OK_RUNS`].
+pub fn minimum_runs(dims: usize, train_fraction: f64) -> Result<usize, String> {
+    let terms = Trend::quadratic(dims).len();
+    (MIN_OK_RUNS..=100_000_000)
+        .find(|&n| {
+            let train = ((train_fraction * n as f64).round() as usize).min(n);
+            train > terms && n - train >= MIN_VALIDATION_RUNS
+        })
+        .ok_or_else(|| {
+            format!(
+                "surrogate: train_fraction {train_fraction} leaves fewer than {MIN_VALIDATION_RUNS} validation runs for any campaign up to 1e8 runs"
+            )
+        })
+}
+
+/// Refuses an input that takes one value over `rows` (its effect cannot be resolved, and the
+/// standardisation and the PCE's design would be singular), naming its column.
+fn check_varying_inputs(inputs: &Inputs, rows: &[Vec<f64>], which: &str) -> Result<(), String> {
+    for (k, m) in inputs.marginals.iter().enumerate() {
+        let first = rows[0][k];
+        if rows.iter().all(|r| r[k] == first) {
+            return Err(format!(
+                "surrogate: input column `{}` is constant ({first}) over the {} {which}: a surrogate cannot resolve its effect; vary it in the campaign or leave it out of the study's inputs",
+                m.name,
+                rows.len()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// At most `max` of `idx`, a seeded subsample (sorted) when there are more.
+fn subsample(idx: &[usize], max: usize, seed: u64) -> Vec<usize> {
+    if idx.len() <= max {
+        return idx.to_vec();
+    }
+    use rand::SeedableRng;
+    use rand::seq::SliceRandom;
+    let mut keep = idx.to_vec();
+    keep.shuffle(&mut rand_chacha::ChaCha8Rng::seed_from_u64(seed));
+    keep.truncate(max);
+    keep.sort_unstable();
+    keep
 }
 
 /// PCE part of a QoI's report.
@@ -102,6 +237,8 @@ pub struct PceReport {
     pub sobol_mc: SobolMc,
     /// Wall-clock time of the fit (s).
     pub fit_seconds: f64,
+    /// Training runs the PCE was fitted on (at most [`MAX_PCE_RUNS`]).
+    pub train_runs: usize,
 }
 
 /// Kriging part of a QoI's report.
@@ -126,6 +263,8 @@ pub struct KrigingReport {
     pub sobol_mc: SobolMc,
     /// Wall-clock time of the fit, kernel selection included (s).
     pub fit_seconds: f64,
+    /// Training runs the Kriging was fitted on (at most [`MAX_KRIGING_RUNS`]).
+    pub train_runs: usize,
 }
 
 /// Sample moments.
@@ -204,6 +343,8 @@ pub struct SurrogateReport {
     pub figures: Vec<String>,
     /// Path of this report as JSON (`surrogate_report.json` in the output directory).
     pub json: String,
+    /// What the command changed about the fit (a subsample of the training runs), in words.
+    pub notes: Vec<String>,
 }
 
 /// Total Sobol' indices to compare with (e.g. a paper's).
@@ -279,6 +420,9 @@ impl SurrogateReport {
                 .collect();
             s += &format!("\n{}: {}\n", r.label, list.join(", "));
         }
+        for n in &self.notes {
+            s += &format!("note: {n}\n");
+        }
         s += &format!("wrote {}\n", self.json);
         for f in &self.figures {
             s += &format!("wrote {f}\n");
@@ -287,31 +431,57 @@ impl SurrogateReport {
     }
 }
 
+/// The runs each part of the fit uses (indices into the ok runs).
+struct Split {
+    /// The training split.
+    train: Vec<usize>,
+    /// The validation split.
+    valid: Vec<usize>,
+    /// The PCE's training runs (all, or a subsample of at most [`MAX_PCE_RUNS`]).
+    pce: Vec<usize>,
+    /// The Kriging's training runs (all, or a subsample of at most [`MAX_KRIGING_RUNS`]).
+    kriging: Vec<usize>,
+}
+
 fn fit_qoi(
     inputs: &Inputs,
     res: &CampaignResults,
     q: usize,
-    train: &[usize],
-    valid: &[usize],
+    split: &Split,
     args: &SurrogateArgs,
 ) -> Result<(QoiReport, Vec<f64>, Vec<f64>), String> {
     let spec = &args.qois[q];
     let name = spec.column.as_str();
     let ctx = |e: String| format!("{name}: {e}");
-    let xt = take(&res.x, train);
-    let yt = take(&res.y[q], train);
-    let xv = take(&res.x, valid);
-    let yv = take(&res.y[q], valid);
+    let xv = take(&res.x, &split.valid);
+    let yv = take(&res.y[q], &split.valid);
 
     let t = Instant::now();
-    let pce = Pce::fit(inputs, &xt, &yt, &PceOptions::default()).map_err(ctx)?;
+    let pce = Pce::fit(
+        inputs,
+        &take(&res.x, &split.pce),
+        &take(&res.y[q], &split.pce),
+        &PceOptions::default(),
+    )
+    .map_err(ctx)?;
     let pce_time = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let kopts = KrigingOptions {
         seed: args.seed.wrapping_add(17 + q as u64),
         ..KrigingOptions::default()
     };
-    let kr = Kriging::fit(&xt, &yt, &kopts).map_err(|e| ctx(e.to_string()))?;
+    let kr = Kriging::fit(
+        &take(&res.x, &split.kriging),
+        &take(&res.y[q], &split.kriging),
+        &kopts,
+    )
+    .map_err(|e| match e {
+        KrigingError::ConstantInput(k) => ctx(format!(
+            "kriging: input column `{}` is constant over the training runs",
+            inputs.marginals[k].name
+        )),
+        e => ctx(e.to_string()),
+    })?;
     let kr_time = t.elapsed().as_secs_f64();
     let pce_err = relative_error(&yv, &pce.eval_many(&xv));
     let kr_err = relative_error(&yv, &kr.predict_mean_many(&xv));
@@ -360,6 +530,7 @@ fn fit_qoi(
             sobol: sob,
             sobol_mc: pce_mc,
             fit_seconds: pce_time,
+            train_runs: split.pce.len(),
         },
         kriging: KrigingReport {
             validation_error: kr_err,
@@ -371,6 +542,7 @@ fn fit_qoi(
             nugget: kr.nugget(),
             sobol_mc: kr_mc,
             fit_seconds: kr_time,
+            train_runs: split.kriging.len(),
         },
         chosen: if chosen_pce { "pce" } else { "kriging" }.to_string(),
         surrogate_moments: moments(chosen),
@@ -411,36 +583,52 @@ fn check_reference(args: &SurrogateArgs) -> Result<Option<ReferenceTotals>, Stri
 /// indices and densities from `density_samples` surrogate samples, writes
 /// `surrogate_report.json` and Figures 8-10 (PNG and SVG) to `out_dir`.
 pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String> {
-    if !(args.train_fraction > 0.0 && args.train_fraction < 1.0) {
-        return Err(format!(
-            "surrogate: train_fraction must be in (0, 1), got {}",
-            args.train_fraction
-        ));
-    }
-    if args.density_samples < 1000 {
-        return Err(format!(
-            "surrogate: density_samples must be >= 1000, got {}",
-            args.density_samples
-        ));
-    }
+    args.check()?;
     check_columns(&args.inputs, &args.qois).map_err(|e| format!("surrogate: {e}"))?;
     let reference_totals = check_reference(args)?;
     let inputs = &args.inputs;
-    let res = read_results(&args.results, inputs, &args.qois)?;
+    let need = minimum_runs(inputs.dim(), args.train_fraction)?;
+    let reason = format!(
+        " ({} inputs at train_fraction {}: more training runs than the {} terms of the quadratic Kriging trend, and {MIN_VALIDATION_RUNS} validation runs)",
+        inputs.dim(),
+        args.train_fraction,
+        Trend::quadratic(inputs.dim()).len()
+    );
+    let res = read_results_needing(&args.results, inputs, &args.qois, need, &reason)?;
     let n = res.x.len();
+    check_varying_inputs(inputs, &res.x, "successful runs")
+        .map_err(|e| format!("{}: {e}", args.results.display()))?;
     let (train, valid) = split_indices(n, args.train_fraction, args.seed);
-    if valid.len() < 5 {
-        return Err(format!(
-            "surrogate: only {} validation runs out of {n}; use more runs or a smaller train_fraction",
-            valid.len()
-        ));
+    check_varying_inputs(inputs, &take(&res.x, &train), "training runs")
+        .map_err(|e| format!("{}: {e}", args.results.display()))?;
+    let mut notes = Vec::new();
+    let split = Split {
+        pce: subsample(&train, args.max_pce_runs, args.seed.wrapping_add(7)),
+        kriging: subsample(&train, args.max_kriging_runs, args.seed.wrapping_add(8)),
+        train,
+        valid,
+    };
+    for (what, used, max) in [
+        ("PCE", split.pce.len(), args.max_pce_runs),
+        ("Kriging", split.kriging.len(), args.max_kriging_runs),
+    ] {
+        if used < split.train.len() {
+            let note = format!(
+                "the {what} is fitted on a seeded subsample of {used} of the {} training runs (its cost grows with the runs; bound: {max})",
+                split.train.len()
+            );
+            if args.print {
+                eprintln!("srths surrogate: {note}");
+            }
+            notes.push(note);
+        }
     }
     std::fs::create_dir_all(&args.out_dir)
         .map_err(|e| format!("surrogate: cannot create {}: {e}", args.out_dir.display()))?;
     let mut qois = Vec::new();
     let mut samples = Vec::new();
     for q in 0..args.qois.len() {
-        let (r, yp, yk) = fit_qoi(inputs, &res, q, &train, &valid, args)?;
+        let (r, yp, yk) = fit_qoi(inputs, &res, q, &split, args)?;
         qois.push(r);
         samples.push((yp, yk));
     }
@@ -453,8 +641,8 @@ pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String
         results_file: args.results.display().to_string(),
         ok_runs: n,
         failed_runs: res.failed,
-        train_runs: train.len(),
-        validation_runs: valid.len(),
+        train_runs: split.train.len(),
+        validation_runs: split.valid.len(),
         seed: args.seed,
         density_samples: args.density_samples,
         inputs: inputs.names(),
@@ -463,6 +651,7 @@ pub fn surrogate_command(args: &SurrogateArgs) -> Result<SurrogateReport, String
         reference_totals,
         figures: figures.iter().map(|p| p.display().to_string()).collect(),
         json: json.display().to_string(),
+        notes,
     };
     let text = serde_json::to_string_pretty(&rep).map_err(|e| format!("surrogate: JSON: {e}"))?;
     std::fs::write(&json, text)

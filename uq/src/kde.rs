@@ -33,8 +33,35 @@ pub fn silverman_bandwidth(samples: &[f64]) -> f64 {
     0.9 * spread * n.powf(-0.2)
 }
 
-/// Gaussian KDE of `samples` on `grid_points` (>= 16) points spanning [min - 4h, max + 4h].
+/// Fewest grid points of a density.
+pub const MIN_GRID_POINTS: usize = 16;
+/// Most grid points of a density (2^20: the FFT's buffers stay below 50 MB).
+pub const MAX_GRID_POINTS: usize = 1 << 20;
+
+/// Checks a number of grid points against [`MIN_GRID_POINTS`] and [`MAX_GRID_POINTS`].
+pub fn check_grid_points(grid_points: usize) -> Result<(), String> {
+    if !(MIN_GRID_POINTS..=MAX_GRID_POINTS).contains(&grid_points) {
+        return Err(format!(
+            "kde: grid_points must be in [{MIN_GRID_POINTS}, {MAX_GRID_POINTS}], got {grid_points}"
+        ));
+    }
+    Ok(())
+}
+
+/// Gaussian KDE of `samples` on `grid_points` (see [`check_grid_points`]) points spanning
+/// [min - 4h, max + 4h].
 pub fn kde(samples: &[f64], grid_points: usize, bandwidth: Option<f64>) -> Result<Density, String> {
+    check_grid_points(grid_points)?;
+    kde_grid(samples, grid_points, bandwidth)
+}
+
+/// [`kde`] without the bound on the grid (the mirrored grid of [`kde_nonnegative`] has
+/// 2 m - 1 points).
+fn kde_grid(
+    samples: &[f64],
+    grid_points: usize,
+    bandwidth: Option<f64>,
+) -> Result<Density, String> {
     if samples.len() < 2 {
         return Err(format!(
             "kde: at least 2 samples are needed, got {}",
@@ -43,9 +70,6 @@ pub fn kde(samples: &[f64], grid_points: usize, bandwidth: Option<f64>) -> Resul
     }
     if samples.iter().any(|v| !v.is_finite()) {
         return Err("kde: the samples contain non-finite values".into());
-    }
-    if grid_points < 16 {
-        return Err(format!("kde: grid_points must be >= 16, got {grid_points}"));
     }
     let h = bandwidth.unwrap_or_else(|| silverman_bandwidth(samples));
     if !(h > 0.0 && h.is_finite()) {
@@ -112,9 +136,7 @@ pub fn kde_nonnegative(
     grid_points: usize,
     bandwidth: Option<f64>,
 ) -> Result<Density, String> {
-    if grid_points < 16 {
-        return Err(format!("kde: grid_points must be >= 16, got {grid_points}"));
-    }
+    check_grid_points(grid_points)?;
     let abs: Vec<f64> = samples.iter().map(|v| v.abs()).collect();
     let h = match bandwidth {
         Some(h) => h,
@@ -123,7 +145,7 @@ pub fn kde_nonnegative(
     };
     // The samples and their mirror images: a grid symmetric about 0, whose middle point is 0.
     let mirrored: Vec<f64> = abs.iter().flat_map(|&v| [v, -v]).collect();
-    let d = kde(&mirrored, 2 * grid_points - 1, Some(h))?;
+    let d = kde_grid(&mirrored, 2 * grid_points - 1, Some(h))?;
     let mid = grid_points - 1;
     Ok(Density {
         x: d.x[mid..].iter().map(|&x| x.max(0.0)).collect(),

@@ -57,6 +57,13 @@ pub enum KrigingError {
         /// Samples given.
         samples: usize,
     },
+    /// The fit's buffers would exceed [`MAX_FIT_BYTES`] (an estimate made before allocating).
+    TooLarge {
+        /// Samples given.
+        samples: usize,
+        /// Estimated bytes (saturating).
+        bytes: u64,
+    },
     /// [`KrigingOptions::kernels`] is empty.
     NoKernel,
     /// [`KrigingOptions::theta_bounds`] is not 0 < lower < upper.
@@ -93,6 +100,12 @@ impl std::fmt::Display for KrigingError {
             KrigingError::TrendTooLarge { terms, samples } => write!(
                 f,
                 "kriging: the quadratic trend has {terms} terms but only {samples} samples are given"
+            ),
+            KrigingError::TooLarge { samples, bytes } => write!(
+                f,
+                "kriging: {samples} samples need about {:.1} GB of buffers (pair differences and n x n matrices; at most {:.1} GB): fit on a subsample",
+                *bytes as f64 / 1e9,
+                MAX_FIT_BYTES as f64 / 1e9
             ),
             KrigingError::NoKernel => write!(f, "kriging: no candidate kernel"),
             KrigingError::InvalidThetaBounds(lo, hi) => {
@@ -435,6 +448,21 @@ impl Default for KrigingOptions {
     }
 }
 
+/// Largest memory a fit may take for its data and one thread's likelihood buffers (bytes).
+pub const MAX_FIT_BYTES: u64 = 4_000_000_000;
+
+/// Estimated bytes of a fit to `n` samples in `d` inputs: the pair differences and their
+/// squares (2 d n (n - 1) / 2 values) and the factor, scratch and inverse of one likelihood
+/// evaluation (about 4 n^2), 8 bytes each, saturating.
+pub fn fit_bytes(n: usize, d: usize) -> u64 {
+    let (n, d) = (n as u64, d as u64);
+    let pairs = n.saturating_mul(n.saturating_sub(1)) / 2;
+    pairs
+        .saturating_mul(2 * d)
+        .saturating_add(n.saturating_mul(n).saturating_mul(4))
+        .saturating_mul(8)
+}
+
 /// Training data in standardised coordinates, with the pair differences and the trend
 /// matrix the likelihood reads, all built by one constructor.
 #[derive(Debug, Clone)]
@@ -488,6 +516,10 @@ impl KrigingData {
         let d = x[0].len();
         if x.iter().any(|r| r.len() != d) || d == 0 {
             return Err(KrigingError::RaggedRows);
+        }
+        let bytes = fit_bytes(n, d);
+        if bytes > MAX_FIT_BYTES {
+            return Err(KrigingError::TooLarge { samples: n, bytes });
         }
         if let Some(row) =
             (0..n).find(|&i| !(y[i].is_finite() && x[i].iter().all(|v| v.is_finite())))

@@ -105,6 +105,19 @@ pub fn read_results(
     inputs: &Inputs,
     qois: &[QoiSpec],
 ) -> Result<CampaignResults, String> {
+    read_results_needing(path, inputs, qois, MIN_OK_RUNS, "")
+}
+
+/// [`read_results`] needing at least `min_ok_runs` ok rows (at least [`MIN_OK_RUNS`]);
+/// `reason` (may be empty) says why, in the error.
+pub fn read_results_needing(
+    path: &Path,
+    inputs: &Inputs,
+    qois: &[QoiSpec],
+    min_ok_runs: usize,
+    reason: &str,
+) -> Result<CampaignResults, String> {
+    let min_ok_runs = min_ok_runs.max(MIN_OK_RUNS);
     let shown = path.display();
     check_columns(inputs, qois).map_err(|e| format!("{shown}: {e}"))?;
     let mut rd = csv::ReaderBuilder::new()
@@ -140,6 +153,8 @@ pub fn read_results(
         y: vec![Vec::new(); qois.len()],
         failed: 0,
     };
+    // line of each sample id seen (ok and failed rows alike: one run, one row)
+    let mut seen: std::collections::HashMap<u64, u64> = std::collections::HashMap::new();
     for rec in rd.records() {
         let rec = rec.map_err(|e| {
             let line = e.position().map(|p| p.line()).unwrap_or(0);
@@ -150,6 +165,15 @@ pub fn read_results(
             rec.get(k)
                 .ok_or_else(|| format!("{shown}: line {line}: missing field `{name}`"))
         };
+        let sample_text = field(si, "sample")?;
+        let sample: u64 = sample_text.parse().map_err(|_| {
+            format!("{shown}: line {line}: column `sample`: `{sample_text}` is not an integer")
+        })?;
+        if let Some(first) = seen.insert(sample, line) {
+            return Err(format!(
+                "{shown}: line {line}: column `sample`: sample {sample} again (first at line {first}); every run must appear once"
+            ));
+        }
         match field(st, "status")? {
             "ok" => {}
             "failed" => {
@@ -175,10 +199,7 @@ pub fn read_results(
                 ))
             }
         };
-        let sample = field(si, "sample")?;
-        out.samples.push(sample.parse().map_err(|_| {
-            format!("{shown}: line {line}: column `sample`: `{sample}` is not an integer")
-        })?);
+        out.samples.push(sample);
         let mut row = Vec::with_capacity(xi.len());
         for (&k, m) in xi.iter().zip(&inputs.marginals) {
             let v = num(k, &m.name)?;
@@ -197,9 +218,9 @@ pub fn read_results(
             out.y[q].push(num(k, &spec.column)?);
         }
     }
-    if out.x.len() < MIN_OK_RUNS {
+    if out.x.len() < min_ok_runs {
         return Err(format!(
-            "{shown}: only {} successful runs ({} failed); at least {MIN_OK_RUNS} are needed to fit a surrogate",
+            "{shown}: only {} successful runs ({} failed); at least {min_ok_runs} are needed to fit a surrogate{reason}",
             out.x.len(),
             out.failed
         ));
