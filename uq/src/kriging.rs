@@ -303,15 +303,13 @@ impl Trend {
         self.for_each_term(x, |t, a, b| out[t] = a * b);
     }
 
-    /// f(x)^T beta at a standardised point (the terms added in order).
+    /// f(x)^T beta at a standardised point (the terms added in order, from beta_0).
     #[inline(always)]
     pub fn dot(&self, beta: &[f64], x: &[f64]) -> f64 {
-        let mut m = 0.0;
+        let mut m = beta[0];
         self.for_each_term(x, |t, a, b| {
-            m = if t == 0 {
-                beta[0] * a * b
-            } else {
-                m + beta[t] * a * b
+            if t > 0 {
+                m += beta[t] * a * b;
             }
         });
         m
@@ -378,8 +376,12 @@ impl Standardiser {
     /// The standardised point of the physical point `x` into `out`.
     #[inline(always)]
     pub fn apply_into(&self, x: &[f64], out: &mut [f64]) {
-        for (k, o) in out.iter_mut().enumerate().take(self.shift.len()) {
-            *o = (x[k] - self.shift[k]) / self.scale[k];
+        for ((o, &v), (&shift, &scale)) in out
+            .iter_mut()
+            .zip(x)
+            .zip(self.shift.iter().zip(&self.scale))
+        {
+            *o = (v - shift) / scale;
         }
     }
 
