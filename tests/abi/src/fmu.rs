@@ -36,10 +36,11 @@ pub const FMUS: &[&str] = &["structure", "damper", "controller"];
 static BUILT: OnceLock<()> = OnceLock::new();
 
 /// Builds every FMU binary in release into the workspace's default target directory
-/// (`<workspace>/target`, whatever `CARGO_TARGET_DIR` says) with the same single cargo command
-/// as `scripts/build-fmus` (same packages, so the same feature resolution: after that script
-/// it is a no-op), once per process, and returns the path of `libsrths_<name>.so`. Running
-/// cargo every time means the tests never load a stale binary.
+/// (`<workspace>/target`, whatever `CARGO_TARGET_DIR` says) as `scripts/build-fmus` builds the
+/// shipped ones, with the same single `scripts/zigbuild` command (same packages, so the same
+/// feature resolution: after that script it is a no-op), once per process, and returns the
+/// path of `libsrths_<name>.so`. Running the build every time means the tests never load a
+/// stale binary.
 pub fn build_binary(name: &str) -> PathBuf {
     assert!(FMUS.contains(&name), "unknown FMU {name} (known: {FMUS:?})");
     let root = workspace_root();
@@ -50,19 +51,18 @@ pub fn build_binary(name: &str) -> PathBuf {
             args.extend(["-p".to_owned(), format!("srths-{f}-fmu")]);
         }
         let command = format!(
-            "CARGO_TARGET_DIR={} cargo {}",
+            "CARGO_TARGET_DIR={} scripts/zigbuild {}",
             target.display(),
             args.join(" ")
         );
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let out = Command::new(&cargo)
+        let out = Command::new(root.join("scripts/zigbuild"))
             .args(&args)
             .env("CARGO_TARGET_DIR", &target)
             .current_dir(&root)
             .output()
             .unwrap_or_else(|e| {
                 panic!(
-                    "cannot run cargo ({e}); run `{command}` in {}",
+                    "cannot run scripts/zigbuild ({e}); run `{command}` in {}",
                     root.display()
                 )
             });
@@ -74,7 +74,9 @@ pub fn build_binary(name: &str) -> PathBuf {
             String::from_utf8_lossy(&out.stderr)
         );
     });
-    let so = target.join(format!("release/libsrths_{name}.so"));
+    let so = target.join(format!(
+        "x86_64-unknown-linux-gnu/release/libsrths_{name}.so"
+    ));
     assert!(so.is_file(), "{} missing after the build", so.display());
     so
 }
