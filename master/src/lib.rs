@@ -17,6 +17,7 @@ pub mod realtime;
 pub mod record;
 pub mod run;
 pub mod rust_backend;
+pub mod ssp;
 pub mod study;
 pub mod substructure;
 pub mod system;

@@ -42,6 +42,9 @@ enum Command {
         #[arg(required = true)]
         reports: Vec<PathBuf>,
     },
+    /// Writes the study as an SSP 1.0 archive (SystemStructure.ssd, the FMUs, the parameter
+    /// values as .ssv files) that `srths run --system`, libcosim and other SSP tools run.
+    ExportSsp(ExportSspArgs),
     /// Study files: `srths study check FILE`.
     Study {
         #[command(subcommand)]
@@ -91,10 +94,24 @@ struct UnitArgs {
     fmu_dir: PathBuf,
 }
 
+#[derive(Args)]
+struct ExportSspArgs {
+    #[command(flatten)]
+    study: StudyArgs,
+    /// The SSP archive to write.
+    #[arg(long, default_value = "model.ssp")]
+    out: PathBuf,
+}
+
 #[derive(Args, Clone)]
 struct Common {
     #[command(flatten)]
     study: StudyArgs,
+    /// Run an SSP 1.0 system (an .ssp archive or its unpacked folder, e.g. from `srths
+    /// export-ssp`) instead of a study file: its components, connections, parameter bindings
+    /// and fixed step, and the srths study annotation if it has one.
+    #[arg(long, value_name = "SSP", conflicts_with = "study")]
+    system: Option<PathBuf>,
     /// Ground-motion record (two-column text or PEER .AT2), instead of the study's.
     #[arg(long)]
     record: Option<PathBuf>,
@@ -128,6 +145,10 @@ struct RunArgs {
     /// Also draw the paper's Figures 4, 5 and 7 as PNG and SVG.
     #[arg(long)]
     plots: bool,
+    /// Communication step (s) instead of the study's: e.g. 0.00024414 for libcosim's
+    /// 244140 ns (libcosim counts time in whole nanoseconds, so it cannot step 2^-12 s).
+    #[arg(long, value_name = "SECONDS")]
+    step: Option<f64>,
     /// Pace the loop to the wall clock (one step every 1/4096 s, as with hardware in the loop)
     /// and report deadline misses, release lateness and compute times (also `[realtime]
     /// enabled = true` in the study).
@@ -297,10 +318,43 @@ fn load_study(path: Option<&Path>, u: &UnitArgs) -> Result<Study> {
     Ok(study)
 }
 
-/// The study of a run or campaign with the command-line overrides applied, opened.
-fn session(c: &Common) -> Result<Session> {
+/// An open session and, for `--system`, the SSP files it runs from.
+struct Opened {
+    session: Session,
+    _ssp: Option<srths::ssp::SspSystem>,
+}
+
+impl std::ops::Deref for Opened {
+    type Target = Session;
+    fn deref(&self) -> &Session {
+        &self.session
+    }
+}
+
+impl std::ops::DerefMut for Opened {
+    fn deref_mut(&mut self) -> &mut Session {
+        &mut self.session
+    }
+}
+
+/// The study (or SSP system) of a run or campaign with the command-line overrides applied,
+/// opened; `step` replaces the study's communication step (s).
+fn session(c: &Common, step: Option<f64>) -> Result<Opened> {
     let a = &c.study;
-    let mut study = load_study(a.study.as_deref(), &a.units)?;
+    let (mut study, ssp) = match &c.system {
+        Some(path) => {
+            let (mut study, ssp) = srths::ssp::SspSystem::read(path)?;
+            study.apply_sets(&a.units.sets)?;
+            (study, Some(ssp))
+        }
+        None => (load_study(a.study.as_deref(), &a.units)?, None),
+    };
+    if let Some(h) = step {
+        if !(h.is_finite() && h > 0.0) {
+            bail!("--step must be a positive number of seconds, got {h}");
+        }
+        study.step = h;
+    }
     let e = &mut study.excitation;
     if let Some(r) = &c.record {
         e.record = RecordSource::File(r.clone());
@@ -326,10 +380,37 @@ fn session(c: &Common) -> Result<Session> {
     }
     study.apply_sets(&sets)?;
     let s = Session::open(study, backend_kind(a.units.backend))?;
+    if let Some(ssp) = &ssp {
+        ssp.check_connectors(s.backend.as_ref())?;
+    }
     for w in &s.system.warnings {
         eprintln!("srths: warning: {w}");
     }
-    Ok(s)
+    Ok(Opened {
+        session: s,
+        _ssp: ssp,
+    })
+}
+
+fn export_ssp(a: &ExportSspArgs) -> Result<()> {
+    let study = load_study(a.study.study.as_deref(), &a.study.units)?;
+    let text = match &a.study.study {
+        Some(p) => std::fs::read_to_string(p)
+            .with_context(|| format!("cannot read study file {}", p.display()))?,
+        None => srths::study::DEFAULT_STUDY_TEXT.to_string(),
+    };
+    let s = Session::open(study, backend_kind(a.study.units.backend))?;
+    let e = srths::ssp::export(&s, &text, &a.out)?;
+    println!(
+        "wrote {}: {} components, {} connections, {} parameter values, {} s at a step of {} s",
+        a.out.display(),
+        e.components,
+        e.connections,
+        e.parameters,
+        e.stop_time,
+        s.system.study.step
+    );
+    Ok(())
 }
 
 fn figure_signals(system: &System, record_name: &str) -> FigureSignals {
@@ -361,7 +442,7 @@ fn figure_signals(system: &System, record_name: &str) -> FigureSignals {
 }
 
 fn run(a: &RunArgs) -> Result<()> {
-    let s = session(&a.common)?;
+    let s = session(&a.common, a.step)?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
     let study = &s.system.study;
@@ -427,8 +508,9 @@ fn run(a: &RunArgs) -> Result<()> {
 }
 
 /// The campaign's session (its study with `--samples` and `--seed` applied) and its design.
-fn campaign_session(a: &DesignArgs) -> Result<(Session, Vec<Vec<f64>>)> {
-    let mut s = session(&a.common)?;
+fn campaign_session(a: &DesignArgs) -> Result<(Opened, Vec<Vec<f64>>)> {
+    let mut opened = session(&a.common, None)?;
+    let s = &mut opened.session;
     let c =
         s.system.study.campaign.as_mut().with_context(|| {
             format!("study {} has no [campaign] section", s.system.study.source)
@@ -443,7 +525,7 @@ fn campaign_session(a: &DesignArgs) -> Result<(Session, Vec<Vec<f64>>)> {
         c.seed = seed;
     }
     let design = campaign::design::design(c);
-    Ok((s, design))
+    Ok((opened, design))
 }
 
 fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
@@ -486,6 +568,11 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
 }
 
 fn slurm(a: &SlurmArgs) -> Result<()> {
+    if a.design.common.system.is_some() {
+        bail!(
+            "srths campaign slurm does not take --system yet: run the study file it was exported from"
+        );
+    }
     let (s, design) = campaign_session(&a.design)?;
     let settings = CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design)?;
     // The options every array task repeats (the study and the FMUs are the job's copies).
@@ -599,6 +686,7 @@ fn main() {
             Some(CampaignCommand::Slurm(a)) => slurm(a),
         },
         Command::Surrogate(a) => surrogate(a),
+        Command::ExportSsp(a) => export_ssp(a),
         Command::Compare { reports } => srths_uq::compare_reports(reports)
             .map(|t| print!("{t}"))
             .map_err(|e| anyhow::anyhow!(e)),

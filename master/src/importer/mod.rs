@@ -20,6 +20,7 @@ mod library;
 mod logger;
 mod model_description;
 
+pub(crate) use archive::unpack;
 pub use error::{ImportError, LoggedMessages, Status};
 pub use fmu::Fmu;
 pub use instance::{FmuState, Instance, StatusKind};
