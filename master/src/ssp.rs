@@ -1109,7 +1109,7 @@ impl SspSystem {
                     "{}: the FMU of component {:?} ({}) has no variable {:?}{}",
                     d.at,
                     d.unit,
-                    md.model_name,
+                    md.source(),
                     d.name,
                     if near.is_empty() {
                         String::new()
