@@ -43,6 +43,15 @@ impl Series {
     }
 }
 
+/// The step `h` (s) as a whole number of nanoseconds, if it is one. Such a step is counted as
+/// libcosim counts it: t_k = (k h_ns) / 1e9 s and h_k = t_{k+1} - t_k (`cosim::to_double_time_point`
+/// and `to_double_duration`), so that a run at libcosim's 244140 ns is libcosim's bit for bit.
+/// Any other step (2^-12 s is 244140.625 ns) gives t_k = k h and h_k = h.
+fn whole_nanoseconds(h: f64) -> Option<f64> {
+    let ns = (h * 1e9).round();
+    (ns >= 1.0 && ns < 2f64.powi(53) && ns / 1e9 == h).then_some(ns)
+}
+
 /// A set of units wired for a Jacobi run.
 pub struct Coupling {
     units: Vec<Box<dyn Substructure>>,
@@ -171,8 +180,15 @@ impl Coupling {
                 .map(|_| Vec::with_capacity(n_steps + 1))
                 .collect(),
         };
+        let ns = whole_nanoseconds(h);
         for k in 0..n_steps {
-            let t = k as f64 * h;
+            let (t, h) = match ns {
+                Some(ns) => {
+                    let t = k as f64 * ns / 1e9;
+                    (t, (k + 1) as f64 * ns / 1e9 - t)
+                }
+                None => (k as f64 * h, h),
+            };
             timer.begin(k)?;
             self.read_all(t, timer)?;
             self.record(&mut series, t);
@@ -196,7 +212,10 @@ impl Coupling {
             }
             timer.end(k)?;
         }
-        let t_end = n_steps as f64 * h;
+        let t_end = match ns {
+            Some(ns) => n_steps as f64 * ns / 1e9,
+            None => n_steps as f64 * h,
+        };
         self.read_all(t_end, &mut Untimed)?;
         self.record(&mut series, t_end);
         Ok(series)

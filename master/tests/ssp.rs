@@ -288,12 +288,18 @@ fn the_cli_exports_runs_with_a_step_and_runs_campaigns_over_an_archive() {
         .arg("--out")
         .arg(d.join("run")));
     let series = std::fs::read_to_string(d.join("run/series.csv")).unwrap();
-    assert_eq!(
-        series.lines().nth(2).unwrap().split(',').next(),
-        Some("0.00024414")
-    );
+    let t: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
     // 2 s / 244140 ns = 8192.02: 8192 steps, 8193 samples.
-    assert_eq!(series.lines().count(), 1 + 8193);
+    assert_eq!(t.len(), 8193);
+    // Counted in nanoseconds as libcosim counts them (t_k = k 244140 / 1e9 s), which is not
+    // k * 0.00024414 at every step.
+    let libcosim = |k: usize| k as f64 * 244140.0 / 1e9;
+    assert!(t.iter().enumerate().all(|(k, &t)| t == libcosim(k)));
+    assert!((0..t.len()).any(|k| libcosim(k) != k as f64 * 0.00024414));
     // The campaign over the archive is the study's, byte for byte.
     for (flag, path, out) in [("--study", &study, "a"), ("--system", &ssp, "b")] {
         ok(srths()
