@@ -325,3 +325,40 @@ fn the_cli_exports_runs_with_a_step_and_runs_campaigns_over_an_archive() {
         "{e}"
     );
 }
+
+#[test]
+fn a_system_without_the_srths_annotation_records_every_output_up_to_the_stop_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = unpacked(&exported(dir.path()), dir.path());
+    let path = root.join("SystemStructure.ssd");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let start = text.find("  <ssd:Annotations>\n").unwrap();
+    let end = text.find("  </ssd:Annotations>\n").unwrap() + "  </ssd:Annotations>\n".len();
+    std::fs::write(&path, format!("{}{}", &text[..start], &text[end..])).unwrap();
+    let (s, _ssp) = open_ssp(&root).unwrap_or_else(|e| panic!("{e:#}"));
+    let got = s.nominal_run().unwrap();
+    let (study, _) = open_study();
+    let want = study.nominal_run().unwrap();
+    assert_eq!(got.series.time, want.series.time);
+    // Every Real output of every component, named unit.variable.
+    assert_eq!(got.series.names.len(), 9 + 6 + 3);
+    for (mine, theirs) in [
+        ("structure.x[1]", "x1_m"),
+        ("damper.x_m", "x_m_m"),
+        ("controller.u", "u_m"),
+        ("damper.f_measured", "f_measured_N"),
+    ] {
+        assert_eq!(
+            got.series.column(mine).unwrap(),
+            want.series.column(theirs).unwrap()
+        );
+    }
+    // And without a stop time, the run length is unknown.
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text.replace(r#" stopTime="2""#, "")).unwrap();
+    let e = match open_ssp(&root) {
+        Ok(_) => panic!("opens without a run length"),
+        Err(e) => format!("{e:#}"),
+    };
+    assert!(e.contains("<DefaultExperiment>: without an \"org.srths.study\" annotation, the run length is the stopTime"), "{e}");
+}
