@@ -379,9 +379,9 @@ fn session(c: &Common, step: Option<f64>) -> Result<Opened> {
         }
     }
     study.apply_sets(&sets)?;
-    let s = Session::open(study, backend_kind(a.units.backend))?;
+    let mut s = Session::open(study, backend_kind(a.units.backend))?;
     if let Some(ssp) = &ssp {
-        ssp.check_connectors(s.backend.as_ref())?;
+        ssp.finish(&mut s)?;
     }
     for w in &s.system.warnings {
         eprintln!("srths: warning: {w}");

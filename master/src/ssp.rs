@@ -595,6 +595,9 @@ struct Declared {
 /// An SSP archive or folder read as a study: keeps the unpacked files while the study runs.
 pub struct SspSystem {
     connectors: Vec<Declared>,
+    /// The archive's (or folder's) root on disk, and its name in messages.
+    root: PathBuf,
+    name: String,
     _unpacked: Option<tempfile::TempDir>,
     _generated: Option<tempfile::TempDir>,
 }
@@ -615,8 +618,13 @@ fn inside(root: &Path, file: &XmlFile, e: &Element, uri: &str) -> Result<PathBuf
         ));
     }
     let full = root.join(p);
-    if !full.is_file() {
-        return Err(file.error(e, format!("{uri:?} is not in the archive")));
+    // Also through symbolic links (an archive can hold them).
+    let within = match (full.canonicalize(), root.canonicalize()) {
+        (Ok(f), Ok(r)) => f.starts_with(r) && f.is_file(),
+        _ => false,
+    };
+    if !within {
+        return Err(file.error(e, format!("{uri:?} is not a file in the archive")));
     }
     Ok(full)
 }
@@ -1088,10 +1096,26 @@ impl SspSystem {
             study,
             SspSystem {
                 connectors: declared,
+                root,
+                name,
                 _unpacked: unpacked,
                 _generated: generated,
             },
         ))
+    }
+
+    /// Completes a session opened on the study [`SspSystem::read`] gave: checks the declared
+    /// connectors against the FMUs ([`SspSystem::check_connectors`]) and names a record read
+    /// from the archive by its place in it (`model.ssp/resources/record/x.txt`, not the
+    /// temporary folder), so that summaries name it and a campaign over the archive resumes.
+    pub fn finish(&self, session: &mut Session) -> Result<()> {
+        self.check_connectors(session.backend.as_ref())?;
+        if let RecordSource::File(p) = &session.system.study.excitation.record
+            && let Ok(rel) = p.strip_prefix(&self.root)
+        {
+            session.record.name = format!("{}/{}", self.name, rel.display());
+        }
+        Ok(())
     }
 
     /// Checks every declared connector against its FMU: the variable exists, with the kind

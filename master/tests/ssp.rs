@@ -37,8 +37,8 @@ fn exported(dir: &Path) -> PathBuf {
 /// An SSP archive or folder opened as `srths run --system` opens it.
 fn open_ssp(path: &Path) -> anyhow::Result<(Session, SspSystem)> {
     let (study, ssp) = SspSystem::read(path)?;
-    let s = Session::open(study, BackendKind::Fmu)?;
-    ssp.check_connectors(s.backend.as_ref())?;
+    let mut s = Session::open(study, BackendKind::Fmu)?;
+    ssp.finish(&mut s)?;
     Ok((s, ssp))
 }
 
@@ -311,6 +311,19 @@ fn the_cli_exports_runs_with_a_step_and_runs_campaigns_over_an_archive() {
     assert_eq!(
         std::fs::read(d.join("a/results.csv")).unwrap(),
         std::fs::read(d.join("b/results.csv")).unwrap()
+    );
+    // It resumes over another unpacking of the archive (the record is named by its place in
+    // the archive, not by the temporary folder).
+    let said = ok(srths()
+        .args(["campaign", "--quiet", "--workers", "1", "--system"])
+        .arg(&ssp)
+        .arg("--out")
+        .arg(d.join("b")));
+    assert!(said.contains("3 samples (3 resumed)"), "{said}");
+    let json = std::fs::read_to_string(d.join("b/campaign.json")).unwrap();
+    assert!(
+        json.contains("model.ssp/resources/record/elcentro_1940_ns.txt\""),
+        "{json}"
     );
     // A malformed system: the message names the file, line and element.
     let out = srths()
