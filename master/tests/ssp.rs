@@ -240,11 +240,13 @@ fn bad_ssv_values_are_named_with_file_line_and_parameter() {
         r#"<ssv:Real value="50.0""#,
         r#"<ssv:Real value="-50.0""#,
     );
-    assert_eq!(
-        e,
-        format!(
-            "SSP/resources/damper.ssv:{line}: parameter \"sigma_f\": -50 is outside the declared range [0, inf] of damper.sigma_f"
-        )
+    // (The FMU's declared range, [0, inf] today, is the FMU's business.)
+    let prefix = format!(
+        "SSP/resources/damper.ssv:{line}: parameter \"sigma_f\": -50 is outside the declared range [0, "
+    );
+    assert!(
+        e.starts_with(&prefix) && e.ends_with("] of damper.sigma_f"),
+        "{e}"
     );
 }
 

@@ -18,10 +18,12 @@ Each test prints its wall times and the difference between the 244140 ns run and
 run: a different time grid, 0.625 ns shorter per step (t_k drifts apart by 1.3 us over 2 s, 230 us
 over the paper's 90 s) and a different step for every integration inside the FMUs, so the two
 runs are two discretisations of the same model and differ by their discretisation errors, which
-the controller's feedback carries on; not a bit-for-bit comparison.
+the controller's feedback carries on (and the damper's bang-bang voltage switches a step earlier
+or later here and there); not a bit-for-bit comparison. Measured: studies/README.md, SSP section.
 """
 
 import csv
+import json
 import os
 import subprocess
 import time
@@ -119,6 +121,11 @@ def _compare(ssp: Path, study_text: str, work: Path):
         d = np.max(np.abs(exact[column][:n] - at_ns[column][:n]))
         peak = np.max(np.abs(exact[column]))
         print(f"  {column}: |2^-12 s run - 244140 ns run| <= {d:.3e} ({d / peak:.2e} of its peak)")
+    qois = [json.loads((work / f"srths-{w}" / "summary.json").read_text())["qoi"] for w in ("exact", "ns")]
+    for name, value in qois[0].items():
+        d = abs(qois[1][name] - value)
+        print(f"  QoI {name}: {value:.6e} at 2^-12 s, {qois[1][name]:.6e} at 244140 ns "
+              f"(difference {d:.2e}" + (f", {d / abs(value):.2e} relative)" if value else ")"))
 
 
 def test_libcosim_runs_the_exported_round_trip_study_as_srths_does(tmp_path):
@@ -130,7 +137,11 @@ def test_libcosim_runs_the_exported_round_trip_study_as_srths_does(tmp_path):
 def _whole_vrths_study(directory: Path) -> Path:
     """The paper's study with the ground motion as a unit (srths_ground_motion.fmu, output a_g in
     m/s^2) instead of the master's excitation, which then drives nothing (its record and tail
-    still give the run length) and is not recorded."""
+    still give the run length) and is not recorded: studies/ground-motion-fmu.toml where it is
+    shipped, else made here from studies/paper.toml."""
+    shipped = ROOT / "studies" / "ground-motion-fmu.toml"
+    if shipped.is_file():
+        return shipped
     text = PAPER_STUDY.read_text()
     unit = ('[[system.units]]\nname = "ground_motion"\nfmu = "{fmu_dir}/srths_ground_motion.fmu"\n'
             'parameters = { intensity = 0.4, tail = 10.0 }\n\n[excitation]')
