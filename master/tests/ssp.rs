@@ -50,6 +50,25 @@ fn unpacked(archive: &Path, dir: &Path) -> PathBuf {
     to
 }
 
+/// `got` equals `want` bit for bit; else the first sample that differs, by column.
+fn assert_same_series(got: &srths::coupling::Series, want: &srths::coupling::Series, at: &Path) {
+    assert_eq!(got.names, want.names, "{}", at.display());
+    assert_eq!(got.time, want.time, "{}", at.display());
+    for (name, (g, w)) in want.names.iter().zip(got.columns.iter().zip(&want.columns)) {
+        let bits = |c: &[f64]| c.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        if let Some(k) = (0..w.len()).find(|&k| g[k].to_bits() != w[k].to_bits()) {
+            panic!(
+                "{}: {name} differs first at t = {} s: {} vs {} (study)",
+                at.display(),
+                want.time[k],
+                g[k],
+                w[k]
+            );
+        }
+        assert_eq!(bits(g), bits(w));
+    }
+}
+
 #[test]
 fn a_run_of_the_exported_archive_equals_the_study_run_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
@@ -65,7 +84,7 @@ fn a_run_of_the_exported_archive_equals_the_study_run_bit_for_bit() {
     for path in [archive.clone(), unpacked(&archive, dir.path())] {
         let (s, _ssp) = open_ssp(&path).unwrap_or_else(|e| panic!("{e:#}"));
         let got = s.nominal_run().unwrap();
-        assert_eq!(got.series, want.series, "{}", path.display());
+        assert_same_series(&got.series, &want.series, &path);
         let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&got.qois), bits(&want.qois));
         assert_eq!(got.simulated_s, want.simulated_s);
