@@ -199,6 +199,23 @@ struct Manipulation {
     values: Vec<f64>,
 }
 
+/// The step `h` (s) as a whole number of nanoseconds, if it is one. Such a step is counted as
+/// libcosim counts it: t_k = (k h_ns) / 1e9 s and h_k = t_{k+1} - t_k (`cosim::to_double_time_point`
+/// and `to_double_duration`), so that a run at libcosim's 244140 ns is libcosim's bit for bit.
+/// Any other step (2^-12 s is 244140.625 ns) gives t_k = k h and h_k = h.
+fn whole_nanoseconds(h: f64) -> Option<f64> {
+    let ns = (h * 1e9).round();
+    (ns >= 1.0 && ns < 2f64.powi(53) && ns / 1e9 == h).then_some(ns)
+}
+
+/// The time of tick `k` (s) for a base step of `h` s (see [`whole_nanoseconds`]).
+fn clock(k: Tick, h: f64, ns: Option<f64>) -> f64 {
+    match ns {
+        Some(ns) => k as f64 * ns / 1e9,
+        None => k as f64 * h,
+    }
+}
+
 /// A set of units wired for a Jacobi run.
 pub struct Coupling {
     units: Vec<Box<dyn Substructure>>,
@@ -381,8 +398,9 @@ impl Coupling {
             watched.push((slots, values));
         }
         let end = n_steps as Tick;
+        let ns = whole_nanoseconds(h);
         for k in 0..end {
-            let t = k as f64 * h;
+            let t = clock(k, h, ns);
             timer.begin(k as usize)?;
             self.read_due(k, t, timer)?;
             self.show(observers, &mut watched, k, t);
@@ -422,14 +440,18 @@ impl Coupling {
             for (u, (unit, plan)) in self.units.iter_mut().zip(&self.plans).enumerate() {
                 if k.is_multiple_of(plan.decimation) {
                     let ticks = plan.decimation.min(end - k);
-                    unit.step(t, ticks as f64 * h)
+                    let h_k = match ns {
+                        Some(_) => clock(k + ticks, h, ns) - t,
+                        None => ticks as f64 * h,
+                    };
+                    unit.step(t, h_k)
                         .with_context(|| format!("stepping {} from t = {t} s", unit.name()))?;
                     timer.unit(u);
                 }
             }
             timer.end(k as usize)?;
         }
-        let t_end = n_steps as f64 * h;
+        let t_end = clock(end, h, ns);
         // Every unit is at its communication point at the end (its last step was shortened).
         self.read_where(|_| true, t_end, &mut Untimed)?;
         self.show(observers, &mut watched, end, t_end);

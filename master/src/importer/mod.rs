@@ -23,6 +23,7 @@ mod library;
 mod logger;
 mod model_description;
 
+pub(crate) use archive::unpack;
 pub use archive::{ArchiveLimits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES};
 pub use error::{ImportError, LoggedMessages, Status};
 pub use fmu::{Fmu, UnpackedFmu};
