@@ -6,14 +6,15 @@
 //!
 //! - [`params`]: [`ControllerParams`] (SI units) with the nominal design;
 //! - [`controller`]: [`Controller`], stepped once per communication step (timing rules there);
-//! - [`metrics`]: the benchmark's tracking metrics J1, J2, J3;
+//! - [`metrics`]: the benchmark's tracking metrics J1, J2, J3 (from srths-numerics, shared with the
+//!   master's QoIs);
 //! - building blocks: [`discrete_model`], [`extrapolation`], [`kalman`], [`mpc`], [`qp`].
 
 pub mod controller;
 pub mod discrete_model;
 pub mod extrapolation;
 pub mod kalman;
-pub mod metrics;
+pub use srths_numerics::metrics;
 pub mod mpc;
 pub mod params;
 pub mod qp;

@@ -1,4 +1,4 @@
-//! The bare frame (no damper) under El Centro 1940 S00E at 40 % intensity against the reference
+//! The bare frame (no damper) under El Centro 1940 S00E (tests/data, CC0) at 40 % intensity against the reference
 //! magnitude of MODEL.md section 4: peak |x1| 3.65 mm.
 
 use fmu_structure::{Structure, StructureParams};
@@ -6,14 +6,14 @@ use srths_numerics::SIM_STEP;
 
 const RECORD: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/data/elcentro_1940_s00e.txt"
+    "/../tests/data/elcentro_1940_s00e.txt"
 );
 /// Sampling interval of the record (s).
 const RECORD_DT: f64 = 0.02;
 
 /// Reads column 2 (ground acceleration, m/s^2) of the record; `#` lines are comments.
 fn read_record() -> Vec<f64> {
-    let text = std::fs::read_to_string(RECORD).expect("El Centro record at ../shared/data");
+    let text = std::fs::read_to_string(RECORD).expect("El Centro S00E record at tests/data");
     text.lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with('#'))

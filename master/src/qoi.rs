@@ -5,7 +5,7 @@
 use crate::coupling::Series;
 use crate::study::{QoiSpec, Stat, Window};
 use anyhow::{Result, anyhow, bail};
-use fmu_controller::TrackingMetrics;
+use srths_numerics::metrics::TrackingMetrics;
 
 /// Mean of |v| (unit of v).
 pub fn mean_abs(v: &[f64]) -> f64 {

@@ -1,8 +1,12 @@
-//! Fixed-step time integration shared by the srths substructures.
+//! Fixed-step time integration shared by the srths substructures, and the RTHS benchmark's
+//! tracking metrics J1 to J3 ([`metrics`]), which the controller's tests and the master's QoIs
+//! both use.
 //!
 //! Every substructure of the hybrid model integrates with the classic fourth-order Runge-Kutta
 //! scheme at an internal step of at most [`SIM_STEP`] seconds, with its inputs held constant over
 //! the step (zero-order hold, as in a real-time hybrid test).
+
+pub mod metrics;
 
 use nalgebra::SVector;
 

@@ -51,11 +51,12 @@ pub fn sine(amplitude: f64, frequency: f64, steps: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The El Centro 1940 S00E record (m/s^2, 0.02 s), test data outside the project.
+/// The El Centro 1940 S00E record (m/s^2, 0.02 s; tests/data, CC0), the record of the reference
+/// magnitudes in docs/model.md.
 pub fn elcentro_record() -> Vec<f64> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/data/elcentro_1940_s00e.txt"
+        "/../tests/data/elcentro_1940_s00e.txt"
     );
     let text = std::fs::read_to_string(path).expect("El Centro record");
     text.lines()
