@@ -1,0 +1,4 @@
+//! Fuzz target `record` (see the crate docs and docs/fuzzing.md).
+fn main() {
+    srths_fuzz::main(srths_fuzz::record);
+}

@@ -1,0 +1,175 @@
+//! Regression cases of the fuzzers: every committed seed (`fuzz/corpus/<target>/`) and every
+//! crash or hang the fuzzers ever found (`fuzz/crashes/<target>/`, written by `scripts/fuzz`)
+//! is replayed through the target binary in a child process (so an abort, a signal or a hang
+//! is seen as such), under a memory cap and a time limit.
+//!
+//! A crash whose fix is being made on another branch is listed in [`KNOWN`] and replayed by
+//! its own ignored test, so that `cargo test` passes until the fix is merged; then the lead
+//! removes the `#[ignore]` and the entry in [`KNOWN`].
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Address-space cap of a replay (bytes): a hostile input may ask for more, never get it.
+const MEMORY_CAP: u64 = 4 << 30;
+/// Wall-clock limit of one replay process (all the files of one target).
+const TIME_LIMIT: Duration = Duration::from_secs(120);
+
+/// Crash inputs of defects being fixed elsewhere: (target, file name in fuzz/crashes/<target>/).
+const KNOWN: &[(&str, &str)] = &[];
+
+fn fuzz_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).to_owned()
+}
+
+/// The target binary built with this test (replay mode).
+fn binary(target: &str) -> PathBuf {
+    let exe = match target {
+        "archive" => env!("CARGO_BIN_EXE_archive"),
+        "model_description" => env!("CARGO_BIN_EXE_model_description"),
+        "record" => env!("CARGO_BIN_EXE_record"),
+        "abi_structure" => env!("CARGO_BIN_EXE_abi_structure"),
+        "abi_damper" => env!("CARGO_BIN_EXE_abi_damper"),
+        "abi_controller" => env!("CARGO_BIN_EXE_abi_controller"),
+        other => panic!("unknown fuzz target {other}"),
+    };
+    PathBuf::from(exe)
+}
+
+const TARGETS: &[&str] = &[
+    "archive",
+    "model_description",
+    "record",
+    "abi_structure",
+    "abi_damper",
+    "abi_controller",
+];
+
+/// The files of `fuzz/<folder>/<target>/` (none if the folder does not exist), sorted.
+fn files(folder: &str, target: &str) -> Vec<PathBuf> {
+    let dir = fuzz_dir().join(folder).join(target);
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return Vec::new();
+    };
+    let mut v: Vec<PathBuf> = entries
+        .map(|e| e.expect("a folder entry").path())
+        .filter(|p| p.is_file() && p.file_name().is_some_and(|n| n != "README.md"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Replays `inputs` through `target`'s binary; Err(what happened) unless it exits 0 in time.
+fn replay(target: &str, inputs: &[PathBuf]) -> Result<(), String> {
+    use std::os::unix::process::CommandExt;
+    let mut command = Command::new(binary(target));
+    command
+        .args(inputs)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    // SAFETY: setrlimit is async-signal-safe; nothing else runs between fork and exec.
+    unsafe {
+        command.pre_exec(|| {
+            let lim = libc::rlimit {
+                rlim_cur: MEMORY_CAP,
+                rlim_max: MEMORY_CAP,
+            };
+            if libc::setrlimit(libc::RLIMIT_AS, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let mut child = command.spawn().expect("the fuzz target binary starts");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("waiting for the replay") {
+            break Some(s);
+        }
+        if start.elapsed() > TIME_LIMIT {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut stderr = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        use std::io::Read;
+        let _ = e.read_to_string(&mut stderr);
+    }
+    let tail: String = {
+        let lines: Vec<&str> = stderr.lines().collect();
+        lines[lines.len().saturating_sub(25)..].join("\n")
+    };
+    match status {
+        Some(s) if s.success() => Ok(()),
+        Some(s) => Err(format!("{target} exited with {s}:\n{tail}")),
+        None => Err(format!(
+            "{target} did not finish within {TIME_LIMIT:?} (a hang):\n{tail}"
+        )),
+    }
+}
+
+fn is_known(target: &str, file: &Path) -> bool {
+    let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    KNOWN.iter().any(|&(t, f)| t == target && f == name)
+}
+
+/// Every seed and every crash not listed in [`KNOWN`] runs to completion.
+#[test]
+fn seeds_and_found_crashes_replay_cleanly() {
+    let mut failures = Vec::new();
+    for target in TARGETS {
+        let seeds = files("corpus", target);
+        assert!(!seeds.is_empty(), "fuzz/corpus/{target} holds no seed");
+        let mut inputs = seeds;
+        inputs.extend(
+            files("crashes", target)
+                .into_iter()
+                .filter(|f| !is_known(target, f)),
+        );
+        if let Err(e) = replay(target, &inputs) {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// Every entry of [`KNOWN`] names a committed file.
+#[test]
+fn known_crashes_exist() {
+    for &(target, name) in KNOWN {
+        let p = fuzz_dir().join("crashes").join(target).join(name);
+        assert!(p.is_file(), "KNOWN lists {}, which is missing", p.display());
+    }
+}
+
+/// The seeds reach past the first checks of their boundary (a seed rejected at the door would
+/// leave the fuzzer to find the format by itself).
+#[test]
+fn seeds_are_valid_inputs() {
+    for f in files("corpus", "model_description") {
+        let xml = std::fs::read_to_string(&f).unwrap();
+        srths::importer::ModelDescription::parse(&xml, "seed")
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    }
+    for f in files("corpus", "record") {
+        let data = std::fs::read(&f).unwrap();
+        let r = srths_fuzz::parse_record(&data).expect("a mode byte and UTF-8 text");
+        r.unwrap_or_else(|e| panic!("{}: {e:#}", f.display()));
+    }
+    for f in files("corpus", "archive") {
+        // Each seed gets as far as the binary: missing, or refused by the loader.
+        let e = match srths::importer::Fmu::open(&f) {
+            Ok(_) => panic!("{} opened (its binary is not an ELF file)", f.display()),
+            Err(e) => e.to_string(),
+        };
+        assert!(
+            e.contains("integrator.so"),
+            "{}: stopped before the binary: {e}",
+            f.display()
+        );
+    }
+}
