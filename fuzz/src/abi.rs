@@ -27,7 +27,12 @@ const CO_SIMULATION: c_int = 1;
 /// fmi2LastSuccessfulTime / fmi2Terminated, the kinds the status getters answer.
 const STATUS_KINDS: [c_int; 4] = [0, 1, 2, 3];
 /// At most this many calls per input (keeps one execution short).
-const MAX_CALLS: usize = 48;
+const MAX_CALLS: usize = 32;
+/// At most this many `DoStep` calls (any step size) per input: one step may legitimately take
+/// up to the layer's cap of internal steps (about 0.1 s), so this bounds a correct FMU's time.
+const MAX_FREE_STEPS: usize = 2;
+/// At most this many steps per `Steps` call.
+const MAX_STEPS: u8 = 16;
 
 /// A real argument.
 #[derive(Arbitrary, Debug, Clone, Copy)]
@@ -77,12 +82,14 @@ enum Call {
     GetBoolean(Vec<Vr>),
     SetString(Vec<(Vr, String)>),
     GetString(Vec<Vr>),
-    /// fmi2DoStep at the harness's current time plus `dt` (usually 0) with step `h`.
+    /// fmi2DoStep at the harness's current time plus `dt` (usually 0) with step `h` (any size;
+    /// at most `MAX_FREE_STEPS` per input, the rest are skipped).
     DoStep {
         dt: Option<Real>,
         h: Real,
     },
-    /// `n` steps of `h` (a small positive multiple of 1/1024 s) at the current time.
+    /// `n` steps (at most `MAX_STEPS`) of `h` (a positive multiple of 1/4096 s, at most
+    /// 62 ms) at the current time.
     Steps {
         n: u8,
         h: u8,
@@ -110,6 +117,8 @@ struct Host<M: Model> {
     states: Vec<FmuState>,
     /// The communication point the next step starts at, as the harness tracks it (s).
     time: f64,
+    /// `DoStep` calls made so far.
+    free_steps: usize,
     _model: std::marker::PhantomData<M>,
 }
 
@@ -148,6 +157,7 @@ impl<M: Model> Host<M> {
             _callbacks: callbacks,
             states: Vec::new(),
             time: 0.0,
+            free_steps: 0,
             _model: std::marker::PhantomData,
         })
     }
@@ -330,13 +340,17 @@ impl<M: Model> Host<M> {
                 }
             }
             Call::DoStep { dt, h } => {
+                if self.free_steps == MAX_FREE_STEPS {
+                    return;
+                }
+                self.free_steps += 1;
                 let t = self.time + dt.map_or(0.0, |d| self.real(d));
                 let h = self.real(h);
                 self.step(t, h);
             }
             Call::Steps { n, h } => {
-                let h = f64::from(h.max(1)) / 1024.0;
-                for _ in 0..n.min(64) {
+                let h = f64::from(h.max(1)) / 4096.0;
+                for _ in 0..n.min(MAX_STEPS) {
                     self.step(self.time, h);
                 }
             }
@@ -454,7 +468,14 @@ impl<M: Model> Drop for Host<M> {
     }
 }
 
-/// Runs one input: an instance name, then up to [`MAX_CALLS`] calls on that instance.
+/// Whether `SRTHS_FUZZ_TRACE` is set: then each decoded call is printed to stderr before it
+/// runs (for reading a crash or hang input; see docs/fuzzing.md).
+fn trace() -> bool {
+    static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *TRACE.get_or_init(|| std::env::var_os("SRTHS_FUZZ_TRACE").is_some())
+}
+
+/// Runs one input: an instance name, then up to `MAX_CALLS` calls on that instance.
 pub fn run<M: Model>(data: &[u8]) {
     let mut u = Unstructured::new(data);
     let name: String = u.arbitrary().unwrap_or_default();
@@ -471,7 +492,12 @@ pub fn run<M: Model>(data: &[u8]) {
             break;
         }
         match Call::arbitrary(&mut u) {
-            Ok(call) => host.call(call),
+            Ok(call) => {
+                if trace() {
+                    eprintln!("call {call:?} at t = {}", host.time);
+                }
+                host.call(call)
+            }
             Err(_) => break,
         }
     }

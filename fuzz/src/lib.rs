@@ -102,7 +102,7 @@ pub fn record(data: &[u8]) {
     assert!(r.pga().is_finite() && r.duration() > 0.0);
 }
 
-/// Parses a `record` input (see [`record`]); `None` if it is empty or not UTF-8.
+/// Parses a `record` input (see [`record()`]); `None` if it is empty or not UTF-8.
 pub fn parse_record(data: &[u8]) -> Option<anyhow::Result<Record>> {
     let (&mode, body) = data.split_first()?;
     let text = std::str::from_utf8(body).ok()?;

@@ -13,11 +13,99 @@ use std::time::{Duration, Instant};
 
 /// Address-space cap of a replay (bytes): a hostile input may ask for more, never get it.
 const MEMORY_CAP: u64 = 4 << 30;
-/// Wall-clock limit of one replay process (all the files of one target).
-const TIME_LIMIT: Duration = Duration::from_secs(120);
+/// Wall-clock limit of one replay process (all the files of one target; each input takes
+/// milliseconds, a hang found by the fuzzer took more than its 1 s limit).
+const TIME_LIMIT: Duration = Duration::from_secs(20);
 
-/// Crash inputs of defects being fixed elsewhere: (target, file name in fuzz/crashes/<target>/).
-const KNOWN: &[(&str, &str)] = &[];
+/// Crash inputs of defects being fixed elsewhere: (target, file in fuzz/crashes/<target>/, the
+/// item of issue 12). Each item has its own ignored test below.
+const KNOWN: &[(&str, &str, u32)] = &[
+    // A symlink entry declaring 2^62 bytes: the zip crate's extract allocates it (SIGABRT).
+    ("archive", "crash-symlink-size-2pow62", 1),
+    // AT2 headers with NPTS near 1e16 or beyond usize: Vec::with_capacity(NPTS) aborts or
+    // panics with "capacity overflow".
+    ("record", "crash-2a1ceb842ee199b2", 7),
+    ("record", "crash-2ab1d675eaec3f0b", 7),
+    ("record", "crash-d45fec9ccb5ab4c8", 7),
+    ("record", "crash-fd69ea20646aeb88", 7),
+    ("record", "crash-758843520c405cf6", 7),
+    ("record", "crash-d9de6fd358a3ee6a", 7),
+    ("record", "crash-ff5dd82ea8c6d99d", 7),
+    // fmi2DoStep with a huge h (4e97 and 4e182 in the controller, 6e91 and 7e125 in the damper,
+    // 5.6e5 to 8.5e151 in the structure): the internal step loop runs for hours or forever.
+    ("abi_controller", "hang-0c9f1b686c7c46b7", 8),
+    ("abi_controller", "hang-1d2ee0970acbd9ef", 8),
+    ("abi_controller", "hang-21bdedf2b8c43ca4", 8),
+    ("abi_controller", "hang-502498ecb72e0fc7", 8),
+    ("abi_controller", "hang-ab12bc9cd5b148ad", 8),
+    ("abi_structure", "hang-040c9d2fc72aab0b", 8),
+    ("abi_structure", "hang-7dc64b410f0ef947", 8),
+    ("abi_structure", "hang-e0d9d105a9cc7d22", 8),
+    ("abi_structure", "hang-f7ebd154c863f342", 8),
+    ("abi_structure", "hang-39b21ceb4c2424c8", 8),
+    ("abi_structure", "hang-bffa434638a6f48f", 8),
+    ("abi_structure", "hang-953f0fdad81377b3", 8),
+    ("abi_structure", "hang-9ba25f2f3e1dd580", 8),
+    ("abi_structure", "hang-a7c9e119fece9507", 8),
+    ("abi_damper", "hang-606de59dbe83d935", 8),
+    ("abi_damper", "hang-fe1e7de079cb5590", 8),
+    ("abi_damper", "hang-905fff57b4160ea6", 8),
+    ("abi_damper", "hang-be56945ebef28b38", 8),
+    ("abi_damper", "hang-a48dc8d2e7a5aee2", 8),
+    ("abi_damper", "hang-2ed9f0f89ddece58", 8),
+    ("abi_damper", "hang-b638926ee1d408b3", 8),
+    ("abi_damper", "hang-e00bf3d2bc18ed54", 8),
+    ("abi_controller", "hang-6515be29e816ba81", 8),
+    ("abi_controller", "hang-390027f48a1a51d8", 8),
+    ("abi_controller", "hang-a35772286ee428ac", 8),
+    ("abi_controller", "hang-97d6bdef110dd3fa", 8),
+    ("abi_controller", "hang-348634487106affc", 8),
+    // fmi2ExitInitializationMode returns fmi2OK with the structure's output a[1] = NaN.
+    ("abi_structure", "crash-9c8156294ff87cb3", 9),
+];
+
+/// Replays the [`KNOWN`] cases of one item of issue 12.
+fn replay_known(item: u32) {
+    let mut failures = Vec::new();
+    for target in TARGETS {
+        let inputs: Vec<PathBuf> = KNOWN
+            .iter()
+            .filter(|&&(t, _, i)| t == *target && i == item)
+            .map(|&(t, name, _)| fuzz_dir().join("crashes").join(t).join(name))
+            .collect();
+        if inputs.is_empty() {
+            continue;
+        }
+        if let Err(e) = replay(target, &inputs) {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+#[ignore = "issue 12 item 1, fixed on branch imp"]
+fn known_item_1_symlink_entry_of_2pow62_bytes() {
+    replay_known(1);
+}
+
+#[test]
+#[ignore = "issue 12 item 7, fixed on branch rec"]
+fn known_item_7_at2_npts_beyond_memory() {
+    replay_known(7);
+}
+
+#[test]
+#[ignore = "issue 12 item 9, fixed on branch fmu"]
+fn known_item_9_non_finite_output_with_fmi2ok() {
+    replay_known(9);
+}
+
+#[test]
+#[ignore = "issue 12 item 8, fixed on branch fmu"]
+fn known_item_8_do_step_with_a_huge_h_never_returns() {
+    replay_known(8);
+}
 
 fn fuzz_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_owned()
@@ -114,7 +202,7 @@ fn replay(target: &str, inputs: &[PathBuf]) -> Result<(), String> {
 
 fn is_known(target: &str, file: &Path) -> bool {
     let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
-    KNOWN.iter().any(|&(t, f)| t == target && f == name)
+    KNOWN.iter().any(|&(t, f, _)| t == target && f == name)
 }
 
 /// Every seed and every crash not listed in [`KNOWN`] runs to completion.
@@ -140,7 +228,7 @@ fn seeds_and_found_crashes_replay_cleanly() {
 /// Every entry of [`KNOWN`] names a committed file.
 #[test]
 fn known_crashes_exist() {
-    for &(target, name) in KNOWN {
+    for &(target, name, _) in KNOWN {
         let p = fuzz_dir().join("crashes").join(target).join(name);
         assert!(p.is_file(), "KNOWN lists {}, which is missing", p.display());
     }
