@@ -31,6 +31,7 @@ const KNOWN: &[(&str, &str, u32)] = &[
     ("record", "crash-758843520c405cf6", 7),
     ("record", "crash-d9de6fd358a3ee6a", 7),
     ("record", "crash-ff5dd82ea8c6d99d", 7),
+    ("record", "crash-5fb176c51278e9fe", 7),
     // fmi2DoStep with a huge h (4e97 and 4e182 in the controller, 6e91 and 7e125 in the damper,
     // 5.6e5 to 8.5e151 in the structure): the internal step loop runs for hours or forever.
     ("abi_controller", "hang-0c9f1b686c7c46b7", 8),
@@ -60,6 +61,17 @@ const KNOWN: &[(&str, &str, u32)] = &[
     ("abi_controller", "hang-a35772286ee428ac", 8),
     ("abi_controller", "hang-97d6bdef110dd3fa", 8),
     ("abi_controller", "hang-348634487106affc", 8),
+    ("abi_controller", "hang-5f7f17f1cf8210e4", 8),
+    ("abi_controller", "hang-f54d9be496ea0eaf", 8),
+    ("abi_damper", "hang-40c6dc79ebd1dd56", 8),
+    ("abi_damper", "hang-862f18b1432666f7", 8),
+    ("abi_damper", "hang-c5e8006e48da0280", 8),
+    ("abi_damper", "hang-d213f7c8af846498", 8),
+    ("abi_damper", "hang-d5ed5464881f02d1", 8),
+    ("abi_damper", "hang-f7093727a9011986", 8),
+    ("abi_structure", "hang-542b0790ccb7598c", 8),
+    ("abi_structure", "hang-9a1a8f5f0240e5cf", 8),
+    ("abi_structure", "hang-bd11a245e3ce22dd", 8),
     // fmi2ExitInitializationMode returns fmi2OK with the structure's output a[1] = NaN.
     ("abi_structure", "crash-9c8156294ff87cb3", 9),
 ];
