@@ -3,9 +3,9 @@
 //! is replayed through the target binary in a child process (so an abort, a signal or a hang
 //! is seen as such), under a memory cap and a time limit.
 //!
-//! A crash whose fix is being made on another branch is listed in [`KNOWN`] and replayed by
-//! its own ignored test, so that `cargo test` passes until the fix is merged; then the lead
-//! removes the `#[ignore]` and the entry in [`KNOWN`].
+//! The crashes of the defects of issue 12 found before their fixes are listed in [`KNOWN`] and
+//! replayed by one test per item. A crash found while its fix is being made elsewhere can be
+//! listed there with an ignored test until the fix lands.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -17,8 +17,9 @@ const MEMORY_CAP: u64 = 4 << 30;
 /// milliseconds, a hang found by the fuzzer took more than its 1 s limit).
 const TIME_LIMIT: Duration = Duration::from_secs(20);
 
-/// Crash inputs of defects being fixed elsewhere: (target, file in fuzz/crashes/<target>/, the
-/// item of issue 12). Each item has its own ignored test below.
+/// Crash inputs of the defects of issue 12 the fuzzers found before their fixes: (target, file
+/// in fuzz/crashes/<target>/, the item of issue 12). Each item has its own test below (all
+/// fixed: none is ignored any more).
 const KNOWN: &[(&str, &str, u32)] = &[
     // A symlink entry declaring 2^62 bytes: the zip crate's extract allocates it (SIGABRT).
     ("archive", "crash-symlink-size-2pow62", 1),
@@ -96,25 +97,21 @@ fn replay_known(item: u32) {
 }
 
 #[test]
-#[ignore = "issue 12 item 1, fixed on branch imp"]
 fn known_item_1_symlink_entry_of_2pow62_bytes() {
     replay_known(1);
 }
 
 #[test]
-#[ignore = "issue 12 item 7, fixed on branch rec"]
 fn known_item_7_at2_npts_beyond_memory() {
     replay_known(7);
 }
 
 #[test]
-#[ignore = "issue 12 item 9, fixed on branch fmu"]
 fn known_item_9_non_finite_output_with_fmi2ok() {
     replay_known(9);
 }
 
 #[test]
-#[ignore = "issue 12 item 8, fixed on branch fmu"]
 fn known_item_8_do_step_with_a_huge_h_never_returns() {
     replay_known(8);
 }

@@ -453,7 +453,9 @@ fn a_non_finite_qoi_is_not_a_success() {
             line.contains(",failed,") && line.contains("not finite"),
             "{line}"
         );
-        assert!(!line.to_lowercase().contains("nan,"), "{line}");
+        // No NaN among the values (the error text may name a NaN state).
+        let values = line.split(",failed,").next().unwrap();
+        assert!(!values.to_lowercase().contains("nan"), "{line}");
     }
 }
 
