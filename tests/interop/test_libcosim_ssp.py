@@ -22,10 +22,7 @@ the controller's feedback carries on (and the damper's bang-bang voltage switche
 or later here and there); not a bit-for-bit comparison. Measured: studies/README.md, SSP section.
 """
 
-import csv
 import json
-import os
-import subprocess
 import time
 from pathlib import Path
 
@@ -33,43 +30,13 @@ import numpy as np
 import pytest
 
 from fmus import FMU_DIR, ROOT
-
-SRTHS = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "srths"
+from ssp_runs import series as _series, signals as _signals, srths as _srths, srths_run as _srths_run
 NOISE_STUDY = ROOT / "master" / "tests" / "data" / "ssp" / "noise-driven.toml"
 PAPER_STUDY = ROOT / "studies" / "paper.toml"
 GROUND_MOTION_FMU = FMU_DIR / "srths_ground_motion.fmu"
 #: libcosim's step for the study's 2^-12 s (ns) and the same step in seconds for `srths --step`.
 LIBCOSIM_STEP_NS = 244_140
 LIBCOSIM_STEP_S = "0.00024414"
-
-
-def _srths(*args):
-    assert SRTHS.is_file(), f"{SRTHS} is missing: build it with `cargo build --release -p srths`"
-    run = subprocess.run([SRTHS, *map(str, args)], capture_output=True, text=True,
-                         env={**os.environ, "SRTHS_FMU_DIR": str(FMU_DIR)})
-    assert run.returncode == 0, run.stderr
-    return run.stdout
-
-
-def _series(path: Path) -> dict[str, np.ndarray]:
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    return {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
-
-
-def _srths_run(ssp: Path, out: Path, step=None):
-    args = ["run", "--system", ssp, "--out", out] + (["--step", step] if step else [])
-    start = time.perf_counter()
-    _srths(*args)
-    return _series(out / "series.csv"), time.perf_counter() - start
-
-
-def _signals(study_text: str) -> dict[str, tuple[str, str]]:
-    """The study's recorded signals of FMU units: column -> (unit, variable)."""
-    import tomllib
-    signals = tomllib.loads(study_text)["output"]["signals"]
-    return {s["column"]: tuple(s["from"].split(".", 1)) for s in signals
-            if not s["from"].startswith("excitation.")}
 
 
 def _libcosim_run(ssp: Path, signals: dict[str, tuple[str, str]], steps: int):
