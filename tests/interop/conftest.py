@@ -7,6 +7,7 @@ import pytest
 import runs
 from fmus import Case, fmu_path
 from reference import run_reference
+from ssp_runs import WHOLE_VRTHS_STUDY, signals, srths, srths_run
 
 #: Simulated window (s): the first 10 s of El Centro hold its strong motion (PGA at 2.12 s).
 DURATION = 10.0
@@ -69,3 +70,15 @@ class Runs:
 @pytest.fixture(scope="session")
 def cached_runs(tmp_path_factory):
     return Runs(tmp_path_factory.mktemp("runs"))
+
+
+@pytest.fixture(scope="session")
+def whole_vrths(tmp_path_factory):
+    """The whole vRTHS exported by `srths export-ssp` (studies/ground-motion-fmu.toml): the
+    archive, its recorded signals (column -> (unit, variable)), the `srths run --system` of it at
+    2^-12 s (the whole record) and that run's wall time (s)."""
+    d = tmp_path_factory.mktemp("whole-vrths")
+    ssp = d / "whole-vrths.ssp"
+    srths("export-ssp", "--study", WHOLE_VRTHS_STUDY, "--out", ssp)
+    run, wall = srths_run(ssp, d / "srths")
+    return ssp, signals(WHOLE_VRTHS_STUDY.read_text()), run, wall

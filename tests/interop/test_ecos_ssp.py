@@ -31,7 +31,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ssp_runs import WHOLE_VRTHS_STUDY, signals, srths, srths_run
 
 STEP = 2.0**-12
 #: Compared window (s) in-process and through proxyfmu (4 FMU processes: slower per step).
@@ -52,16 +51,6 @@ def _ecospy():
     if not os.access(proxy, os.X_OK):
         proxy.chmod(proxy.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
     return ecospy
-
-
-@pytest.fixture(scope="module")
-def whole_vrths(tmp_path_factory):
-    """The exported archive, its recorded signals and the srths run of it at 2^-12 s."""
-    d = tmp_path_factory.mktemp("ecos")
-    ssp = d / "whole-vrths.ssp"
-    srths("export-ssp", "--study", WHOLE_VRTHS_STUDY, "--out", ssp)
-    run, wall = srths_run(ssp, d / "srths")
-    return ssp, signals(WHOLE_VRTHS_STUDY.read_text()), run, wall
 
 
 def _parameter_sets(ssp: Path) -> list[str]:

@@ -23,8 +23,7 @@ from pyssp_standard.ssp import SSP
 from pyssp_standard.ssv import SSV
 
 from fmus import FMU_DIR, ROOT
-
-SRTHS = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "srths"
+from ssp_runs import SRTHS
 STUDY = ROOT / "master" / "tests" / "data" / "ssp" / "noise-driven.toml"
 
 
