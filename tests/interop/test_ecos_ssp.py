@@ -127,8 +127,9 @@ def test_ecos_runs_the_whole_vrths_in_process_as_srths_does(whole_vrths):
           f"wall time {wall:.2f} s (srths: the whole {run['t_s'][-1]:.2f} s record in {srths_wall:.2f} s)")
 
 
-def test_ecos_runs_the_whole_vrths_with_each_fmu_in_its_own_process_as_srths_does(whole_vrths, tmp_path):
+def test_ecos_runs_the_whole_vrths_with_each_fmu_in_its_own_process_as_srths_does(whole_vrths, tmp_path, monkeypatch):
     ssp, recorded, run, _ = whole_vrths
+    monkeypatch.chdir(tmp_path)  # each proxyfmu process writes logs/<instance>.txt in the working folder
     steps = round(PROXY_SECONDS / STEP)
     ecos, wall, children = _ecos_run(_proxied(ssp, tmp_path / "proxied.ssp"), recorded, steps)
     assert children.count("proxyfmu") == 4, f"Ecos's child processes: {children}"
