@@ -15,6 +15,7 @@
 #![deny(missing_docs)]
 
 pub mod abi;
+pub mod declare;
 pub mod description;
 pub mod instance;
 pub mod model;

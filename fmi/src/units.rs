@@ -46,7 +46,19 @@ pub const UNITS: &[(&str, BaseUnit)] = &[
 
 /// The base units of a unit name, if the table knows it.
 pub fn lookup(name: &str) -> Option<BaseUnit> {
-    UNITS.iter().find(|(n, _)| *n == name).map(|(_, u)| *u)
+    index(name).map(|i| UNITS[i].1)
+}
+
+/// The position of a unit name in [`UNITS`], in a `const fn` (for the compile-time table check).
+pub const fn index(name: &str) -> Option<usize> {
+    let mut i = 0;
+    while i < UNITS.len() {
+        if crate::variable::str_eq(UNITS[i].0, name) {
+            return Some(i);
+        }
+        i += 1;
+    }
+    None
 }
 
 #[cfg(test)]

@@ -78,17 +78,23 @@ impl Range {
     /// violated bound.
     #[inline]
     pub fn check(&self, x: f64) -> Result<(), String> {
-        let (lo, hi) = self.interval();
-        if lo <= x && x <= hi {
+        if self.contains(x) {
             Ok(())
         } else {
             Err(self.violation(x))
         }
     }
 
+    /// Whether `x` lies in the range ([`Range::interval`]), in a `const fn`.
+    #[inline]
+    pub const fn contains(&self, x: f64) -> bool {
+        let (lo, hi) = self.interval();
+        lo <= x && x <= hi
+    }
+
     /// The closed interval [lo, hi] of accepted values, all finite: NaN and the infinities fall
     /// outside every range.
-    pub fn interval(&self) -> (f64, f64) {
+    pub const fn interval(&self) -> (f64, f64) {
         match *self {
             Range::Any => (f64::MIN, f64::MAX),
             // The smallest positive subnormal: x >= it is x > 0.
@@ -301,19 +307,48 @@ impl Variable {
 /// references equal table positions, names are unique and structured, causality, variability
 /// and initial form one of the combinations the standard allows, start values are given exactly
 /// where required and lie in their range, units are known, dependencies point at inputs.
+///
+/// The error names the variable and the rule; the same check runs at compile time for a table
+/// declared with [`crate::variables!`] (see [`check_table_const`]).
 pub fn check_table(vars: &[Variable]) -> Result<(), String> {
-    for (i, v) in vars.iter().enumerate() {
-        let at = |msg: &str| format!("variable '{}' (vr {}): {msg}", v.name, v.vr);
+    check_table_const(vars).map_err(|(i, rule)| {
+        let v = &vars[i];
+        let detail = match v.kind {
+            Kind::Real(Some(x)) => v.range.check(x).err(),
+            Kind::Integer(Some(x)) => v.range.check(x as f64).err(),
+            _ => None,
+        };
+        match detail {
+            Some(d) if rule == START_OUT_OF_RANGE => {
+                format!("variable '{}' (vr {}): {rule}: {d}", v.name, v.vr)
+            }
+            _ => format!("variable '{}' (vr {}): {rule}", v.name, v.vr),
+        }
+    })
+}
+
+const START_OUT_OF_RANGE: &str = "start value outside its range";
+
+/// [`check_table`] as a `const fn`, for a compile-time assertion over a table: the error is the
+/// position of the first offending variable and the rule it breaks.
+pub const fn check_table_const(vars: &[Variable]) -> Result<(), (usize, &'static str)> {
+    use Causality as C;
+    use Variability as V;
+    let mut i = 0;
+    while i < vars.len() {
+        let v = &vars[i];
         if v.vr as usize != i {
-            return Err(at(&format!(
-                "value reference must equal its table position {i}"
-            )));
+            return Err((i, "value reference must equal its table position"));
         }
-        if v.name.is_empty() || !structured_name_ok(v.name) {
-            return Err(at("not a valid structured name"));
+        if !structured_name_ok(v.name) {
+            return Err((i, "not a valid structured name"));
         }
-        if vars[..i].iter().any(|w| w.name == v.name) {
-            return Err(at("duplicate name"));
+        let mut j = 0;
+        while j < i {
+            if str_eq(vars[j].name, v.name) {
+                return Err((i, "duplicate name"));
+            }
+            j += 1;
         }
         let has_start = match v.kind {
             Kind::Real(s) => s.is_some(),
@@ -321,8 +356,6 @@ pub fn check_table(vars: &[Variable]) -> Result<(), String> {
             Kind::Boolean(s) => s.is_some(),
             Kind::String(s) => s.is_some(),
         };
-        use Causality as C;
-        use Variability as V;
         let ok = match (v.causality, v.variability, v.initial) {
             (C::Parameter, V::Fixed, Some(Initial::Exact)) => has_start,
             (C::CalculatedParameter, V::Fixed, Some(Initial::Calculated)) => !has_start,
@@ -335,70 +368,95 @@ pub fn check_table(vars: &[Variable]) -> Result<(), String> {
             _ => false,
         };
         if !ok {
-            return Err(at(
+            return Err((
+                i,
                 "causality/variability/initial/start combination not allowed by FMI 2.0",
             ));
         }
-        if let Kind::Real(Some(x)) = v.kind {
-            v.range
-                .check(x)
-                .map_err(|e| at(&format!("start value {e}")))?;
-        }
-        if let Kind::Integer(Some(x)) = v.kind {
-            v.range
-                .check(x as f64)
-                .map_err(|e| at(&format!("start value {e}")))?;
+        let start_ok = match v.kind {
+            Kind::Real(Some(x)) => v.range.contains(x),
+            Kind::Integer(Some(x)) => v.range.contains(x as f64),
+            _ => true,
+        };
+        if !start_ok {
+            return Err((i, START_OUT_OF_RANGE));
         }
         if let Some(u) = v.unit {
             if !matches!(v.kind, Kind::Real(_)) {
-                return Err(at("only Real variables carry a unit"));
+                return Err((i, "only Real variables carry a unit"));
             }
-            if crate::units::lookup(u).is_none() {
-                return Err(at(&format!("unit '{u}' is not in the unit table")));
-            }
-        }
-        if !v.depends_on.is_empty() && v.causality != C::Output {
-            return Err(at("only outputs declare dependencies"));
-        }
-        for &d in v.depends_on {
-            match vars.get(d as usize) {
-                Some(w) if w.causality == C::Input => {}
-                _ => return Err(at(&format!("dependency {d} is not an input"))),
+            if crate::units::index(u).is_none() {
+                return Err((i, "unit is not in the unit table"));
             }
         }
-        if v.depends_on.windows(2).any(|w| w[0] >= w[1]) {
-            return Err(at("dependencies must be strictly ascending"));
+        if !v.depends_on.is_empty() && !matches!(v.causality, C::Output) {
+            return Err((i, "only outputs declare dependencies"));
         }
+        let mut k = 0;
+        while k < v.depends_on.len() {
+            let d = v.depends_on[k] as usize;
+            if d >= vars.len() || !matches!(vars[d].causality, C::Input) {
+                return Err((i, "a dependency is not an input"));
+            }
+            if k > 0 && v.depends_on[k - 1] >= v.depends_on[k] {
+                return Err((i, "dependencies must be strictly ascending"));
+            }
+            k += 1;
+        }
+        i += 1;
     }
     Ok(())
 }
 
+/// Whether two strings are equal, in a `const fn`.
+pub(crate) const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
 /// FMI 2.0 structured naming, as far as these models use it: identifiers (letters, digits,
 /// `_`) joined by `.`, each optionally followed by one or more `[n]` array subscripts.
-fn structured_name_ok(name: &str) -> bool {
-    name.split('.').all(|part| {
-        let (ident, rest) = part.split_at(part.find('[').unwrap_or(part.len()));
-        let ident_ok = ident
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && ident.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-        let mut rest = rest;
-        while !rest.is_empty() {
-            let Some(end) = rest.find(']') else {
-                return false;
-            };
-            let digits = &rest[1..end];
-            if !rest.starts_with('[')
-                || digits.is_empty()
-                || !digits.bytes().all(|b| b.is_ascii_digit())
-            {
+const fn structured_name_ok(name: &str) -> bool {
+    let b = name.as_bytes();
+    let mut i = 0;
+    loop {
+        // An identifier: a letter or `_`, then letters, digits and `_`.
+        if i >= b.len() || !(b[i].is_ascii_alphabetic() || b[i] == b'_') {
+            return false;
+        }
+        while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+            i += 1;
+        }
+        // Its subscripts: `[`, one or more digits, `]`.
+        while i < b.len() && b[i] == b'[' {
+            i += 1;
+            let digits = i;
+            while i < b.len() && b[i].is_ascii_digit() {
+                i += 1;
+            }
+            if i == digits || i >= b.len() || b[i] != b']' {
                 return false;
             }
-            rest = &rest[end + 1..];
+            i += 1;
         }
-        ident_ok
-    })
+        if i == b.len() {
+            return true;
+        }
+        if b[i] != b'.' {
+            return false;
+        }
+        i += 1;
+    }
 }
 
 #[cfg(test)]

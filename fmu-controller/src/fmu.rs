@@ -2,7 +2,6 @@
 //! source of the model description) and the [`Model`](srths_fmi::Model) implementation. The C exports are in the
 //! thin `fmu-controller/fmu` crate.
 
-use fmu_damper::actuator::ActuatorModel;
 use fmu_damper::fmu::{ACTUATOR_DAMPING_RANGE, ACTUATOR_SQUARE_RANGE};
 use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
@@ -30,191 +29,74 @@ pub const VELOCITY_RANGE: Range = Range::Between(1e-6, 100.0);
 /// Range of the Kalman filter's variances: 1e-20 m^2 (a 1e-10 m standard deviation) to 1 m^2.
 pub const VARIANCE_RANGE: Range = Range::Between(1e-20, 1.0);
 
-/// Control interval (s).
-pub const CONTROL_INTERVAL: Variable = Variable::parameter(
-    0,
-    "control_interval",
-    N.control_interval,
-    Some("s"),
-    INTERVAL_RANGE,
-    "Control interval: a new command every interval, held in between, s (paper: 1/1024 s)",
-);
-/// Prediction horizon P.
-pub const HORIZON: Variable = Variable::integer_parameter(
-    1,
-    "P",
-    N.horizon as i32,
-    Range::Between(1.0, MAX_HORIZON as f64),
-    "Prediction horizon, number of control intervals and of future commands (paper: 10); a constrained update costs about 5 us at P = 10, 0.27 ms at 50, 2.3 ms at 100",
-);
-/// Output weight w.
-pub const OUTPUT_WEIGHT: Variable = Variable::parameter(
-    2,
-    "output_weight",
-    N.output_weight,
-    None,
-    WEIGHT_RANGE,
-    "Output weight w on the tracking error in mm, 1/mm (paper: 64.072)",
-);
-/// Move-suppression weight.
-pub const MOVE_WEIGHT: Variable = Variable::parameter(
-    3,
-    "move_weight",
-    N.move_weight,
-    None,
-    WEIGHT_RANGE,
-    "Move-suppression weight on the command increments in mm, 1/mm^2 (decision: 0.1)",
-);
-/// Stroke limit (m).
-pub const STROKE_LIMIT: Variable = Variable::parameter(
-    4,
-    "stroke_limit",
-    N.stroke_limit,
-    Some("m"),
-    STROKE_RANGE,
-    "Limit on the predicted actuator displacement |x_m|, m (paper: 250 mm)",
-);
-/// Velocity limit (m/s).
-pub const VELOCITY_LIMIT: Variable = Variable::parameter(
-    5,
-    "velocity_limit",
-    N.velocity_limit,
-    Some("m/s"),
-    VELOCITY_RANGE,
-    "Limit on the predicted actuator velocity |x_m'|, m/s (paper: 100 mm/s)",
-);
-/// Extrapolation delay Td (s).
-pub const TD: Variable = Variable::parameter(
-    6,
-    "Td",
-    N.extrapolation_delay,
-    Some("s"),
-    TD_RANGE,
-    "Extrapolation delay Td of the quartic reference extrapolation, a multiple of the control interval, s (decision: 3 control intervals)",
-);
-/// Command delay (s).
-pub const COMMAND_DELAY: Variable = Variable::parameter(
-    7,
-    "command_delay",
-    N.command_delay,
-    Some("s"),
-    DELAY_RANGE,
-    "Delay from a control instant to the actuator applying its command, in [0, control_interval), s (decision: one 1/4096 s step of the Jacobi loop)",
-);
-/// Kalman process noise variance (m^2).
-pub const PROCESS_NOISE: Variable = Variable::parameter(
-    8,
-    "kalman.process_noise",
-    N.process_noise,
-    Some("m2"),
-    VARIANCE_RANGE,
-    "Kalman filter: variance of a white disturbance on the command per control interval, m^2 (decision)",
-);
-/// Kalman measurement noise variance (m^2).
-pub const MEASUREMENT_NOISE: Variable = Variable::parameter(
-    9,
-    "kalman.measurement_noise",
-    N.measurement_noise,
-    Some("m2"),
-    VARIANCE_RANGE,
-    "Kalman filter: variance of the displacement measurement, m^2 (decision)",
-);
-/// Kalman disturbance noise variance (m^2).
-pub const DISTURBANCE_NOISE: Variable = Variable::parameter(
-    10,
-    "kalman.disturbance_noise",
-    N.disturbance_noise,
-    Some("m2"),
-    VARIANCE_RANGE,
-    "Kalman filter: variance of the per-interval increment of the output disturbance, m^2 (decision)",
-);
-/// Actuator model numerator gain b0 (1/s^2).
-pub const B0: Variable = Variable::parameter(
-    11,
-    "actuator.b0",
-    N.actuator.b0,
-    Some("1/s2"),
-    ACTUATOR_SQUARE_RANGE,
-    "Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU's actuator)",
-);
-/// Actuator model a1 (1/s).
-pub const A1: Variable = Variable::parameter(
-    12,
-    "actuator.a1",
-    N.actuator.a1,
-    Some("1/s"),
-    ACTUATOR_DAMPING_RANGE,
-    "Prediction model G(s): a1, 1/s",
-);
-/// Actuator model a0 (1/s^2).
-pub const A0: Variable = Variable::parameter(
-    13,
-    "actuator.a0",
-    N.actuator.a0,
-    Some("1/s2"),
-    ACTUATOR_SQUARE_RANGE,
-    "Prediction model G(s): a0, 1/s^2",
-);
-/// Target displacement (m).
-pub const X_REF: Variable = Variable::input(
-    14,
-    "x_ref",
-    0.0,
-    Some("m"),
-    "Target displacement (the structure's first floor), m",
-);
-/// Measured actuator displacement (m).
-pub const X_MEAS: Variable = Variable::input(
-    15,
-    "x_meas",
-    0.0,
-    Some("m"),
-    "Measured actuator displacement, m",
-);
-/// Actuator command (m).
-pub const U: Variable = Variable::output(
-    16,
-    "u",
-    Some("m"),
-    &[],
-    "Actuator command, m, held between control instants",
-);
-/// Extrapolated reference (m).
-pub const R_HAT: Variable = Variable::output(
-    17,
-    "r_hat",
-    Some("m"),
-    &[],
-    "Extrapolated reference used by the last control update, m",
-);
-/// Estimated actuator displacement (m).
-pub const X_HAT: Variable = Variable::output(
-    18,
-    "x_hat",
-    Some("m"),
-    &[],
-    "Kalman estimate of the actuator displacement, m",
-);
-/// Solver failures so far.
-pub const SOLVER_FAILURES: Variable = Variable::integer_output(
-    19,
-    "solver_failures",
-    "Number of control updates where neither the active-set method nor its fallback clarabel solved the QP (a safe command was applied and a warning logged)",
-);
-/// Whether a constraint was active at the last update.
-pub const CONSTRAINT_ACTIVE: Variable = Variable::boolean_output(
-    20,
-    "constraint_active",
-    "The last control update had an active stroke or velocity constraint (solved by the active-set method, clarabel its fallback)",
-);
-/// Control updates that needed the constrained QP so far (named when clarabel solved them all; now
-/// the active-set method does, clarabel being its fallback; the name stays for the hosts that
-/// read it).
-pub const CLARABEL_SOLVES: Variable = Variable::integer_output(
-    21,
-    "clarabel_solves",
-    "Number of control updates that needed the constrained QP (active-set method, clarabel its fallback; the name is from before the active-set method); the rest used the unconstrained closed form",
-);
+srths_fmi::variables! {
+    params ControllerParams = ControllerParams::NOMINAL;
+    /// Control interval (s).
+    pub CONTROL_INTERVAL => control_interval = parameter("control_interval", N.control_interval, Some("s"), INTERVAL_RANGE,
+        "Control interval: a new command every interval, held in between, s (paper: 1/1024 s)");
+    /// Prediction horizon P.
+    pub HORIZON => horizon = integer_parameter("P", N.horizon as i32, Range::Between(1.0, MAX_HORIZON as f64),
+        "Prediction horizon, number of control intervals and of future commands (paper: 10); a constrained update costs about 5 us at P = 10, 0.27 ms at 50, 2.3 ms at 100");
+    /// Output weight w.
+    pub OUTPUT_WEIGHT => output_weight = parameter("output_weight", N.output_weight, None, WEIGHT_RANGE,
+        "Output weight w on the tracking error in mm, 1/mm (paper: 64.072)");
+    /// Move-suppression weight.
+    pub MOVE_WEIGHT => move_weight = parameter("move_weight", N.move_weight, None, WEIGHT_RANGE,
+        "Move-suppression weight on the command increments in mm, 1/mm^2 (decision: 0.1)");
+    /// Stroke limit (m).
+    pub STROKE_LIMIT => stroke_limit = parameter("stroke_limit", N.stroke_limit, Some("m"), STROKE_RANGE,
+        "Limit on the predicted actuator displacement |x_m|, m (paper: 250 mm)");
+    /// Velocity limit (m/s).
+    pub VELOCITY_LIMIT => velocity_limit = parameter("velocity_limit", N.velocity_limit, Some("m/s"), VELOCITY_RANGE,
+        "Limit on the predicted actuator velocity |x_m'|, m/s (paper: 100 mm/s)");
+    /// Extrapolation delay Td (s).
+    pub TD => extrapolation_delay = parameter("Td", N.extrapolation_delay, Some("s"), TD_RANGE,
+        "Extrapolation delay Td of the quartic reference extrapolation, a multiple of the control interval, s (decision: 3 control intervals)");
+    /// Command delay (s).
+    pub COMMAND_DELAY => command_delay = parameter("command_delay", N.command_delay, Some("s"), DELAY_RANGE,
+        "Delay from a control instant to the actuator applying its command, in [0, control_interval), s (decision: one 1/4096 s step of the Jacobi loop)");
+    /// Kalman process noise variance (m^2).
+    pub PROCESS_NOISE => process_noise = parameter("kalman.process_noise", N.process_noise, Some("m2"), VARIANCE_RANGE,
+        "Kalman filter: variance of a white disturbance on the command per control interval, m^2 (decision)");
+    /// Kalman measurement noise variance (m^2).
+    pub MEASUREMENT_NOISE => measurement_noise = parameter("kalman.measurement_noise", N.measurement_noise, Some("m2"), VARIANCE_RANGE,
+        "Kalman filter: variance of the displacement measurement, m^2 (decision)");
+    /// Kalman disturbance noise variance (m^2).
+    pub DISTURBANCE_NOISE => disturbance_noise = parameter("kalman.disturbance_noise", N.disturbance_noise, Some("m2"), VARIANCE_RANGE,
+        "Kalman filter: variance of the per-interval increment of the output disturbance, m^2 (decision)");
+    /// Actuator model numerator gain b0 (1/s^2).
+    pub B0 => actuator.b0 = parameter("actuator.b0", N.actuator.b0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
+        "Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU's actuator)");
+    /// Actuator model a1 (1/s).
+    pub A1 => actuator.a1 = parameter("actuator.a1", N.actuator.a1, Some("1/s"), ACTUATOR_DAMPING_RANGE,
+        "Prediction model G(s): a1, 1/s");
+    /// Actuator model a0 (1/s^2).
+    pub A0 => actuator.a0 = parameter("actuator.a0", N.actuator.a0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
+        "Prediction model G(s): a0, 1/s^2");
+    /// Target displacement (m).
+    pub X_REF = input("x_ref", 0.0, Some("m"),
+        "Target displacement (the structure's first floor), m");
+    /// Measured actuator displacement (m).
+    pub X_MEAS = input("x_meas", 0.0, Some("m"), "Measured actuator displacement, m");
+    /// Actuator command (m).
+    pub U = output("u", Some("m"), [], "Actuator command, m, held between control instants");
+    /// Extrapolated reference (m).
+    pub R_HAT = output("r_hat", Some("m"), [],
+        "Extrapolated reference used by the last control update, m");
+    /// Estimated actuator displacement (m).
+    pub X_HAT = output("x_hat", Some("m"), [], "Kalman estimate of the actuator displacement, m");
+    /// Solver failures so far.
+    pub SOLVER_FAILURES = integer_output("solver_failures",
+        "Number of control updates where neither the active-set method nor its fallback clarabel solved the QP (a safe command was applied and a warning logged)");
+    /// Whether a constraint was active at the last update.
+    pub CONSTRAINT_ACTIVE = boolean_output("constraint_active",
+        "The last control update had an active stroke or velocity constraint (solved by the active-set method, clarabel its fallback)");
+    /// Control updates that needed the constrained QP so far (named when clarabel solved them all; now
+    /// the active-set method does, clarabel being its fallback; the name stays for the hosts that
+    /// read it).
+    pub CLARABEL_SOLVES = integer_output("clarabel_solves",
+        "Number of control updates that needed the constrained QP (active-set method, clarabel its fallback; the name is from before the active-set method); the rest used the unconstrained closed form");
+}
 
 /// The controller FMU model.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -237,51 +119,10 @@ impl Model for ControllerFmu {
         default_step: SIM_STEP,
     };
 
-    const VARIABLES: &'static [Variable] = &[
-        CONTROL_INTERVAL,
-        HORIZON,
-        OUTPUT_WEIGHT,
-        MOVE_WEIGHT,
-        STROKE_LIMIT,
-        VELOCITY_LIMIT,
-        TD,
-        COMMAND_DELAY,
-        PROCESS_NOISE,
-        MEASUREMENT_NOISE,
-        DISTURBANCE_NOISE,
-        B0,
-        A1,
-        A0,
-        X_REF,
-        X_MEAS,
-        U,
-        R_HAT,
-        X_HAT,
-        SOLVER_FAILURES,
-        CONSTRAINT_ACTIVE,
-        CLARABEL_SOLVES,
-    ];
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn initialize(values: &Values, _msg: &mut Messages) -> Result<Self, String> {
-        let r = |v: &Variable| values.real(v);
-        let p = ControllerParams {
-            control_interval: r(&CONTROL_INTERVAL),
-            horizon: values.integer(&HORIZON) as usize,
-            output_weight: r(&OUTPUT_WEIGHT),
-            move_weight: r(&MOVE_WEIGHT),
-            stroke_limit: r(&STROKE_LIMIT),
-            velocity_limit: r(&VELOCITY_LIMIT),
-            extrapolation_delay: r(&TD),
-            command_delay: r(&COMMAND_DELAY),
-            process_noise: r(&PROCESS_NOISE),
-            measurement_noise: r(&MEASUREMENT_NOISE),
-            disturbance_noise: r(&DISTURBANCE_NOISE),
-            actuator: ActuatorModel {
-                b0: r(&B0),
-                a1: r(&A1),
-                a0: r(&A0),
-            },
-        };
+        let p = ControllerParams::from_values(values);
         Ok(ControllerFmu {
             controller: Controller::new(&p)?,
         })

@@ -16,97 +16,47 @@ use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 use srths_record::record::BUILT_IN_RECORD;
 use srths_record::{AccelUnit, GroundMotion, Record, RecordFormat};
 
-/// The record played: the built-in one, a file in `resources/` or an absolute path.
-pub const RECORD: Variable = Variable::string_parameter(
-    0,
-    "record",
-    BUILT_IN_RECORD,
-    "Record played: builtin:elcentro_1940_ns (El Centro 1940 N-S, in g), a file name in the \
+srths_fmi::variables! {
+    /// The record played: the built-in one, a file in `resources/` or an absolute path.
+    pub RECORD = string_parameter("record", BUILT_IN_RECORD,
+        "Record played: builtin:elcentro_1940_ns (El Centro 1940 N-S, in g), a file name in the \
      FMU's resources/ folder (resources/elcentro_1940_ns.txt is the same record), or an absolute \
-     path; two-column text (time s, acceleration) or PEER NGA .AT2",
-);
-/// The file format of the record.
-pub const FORMAT: Variable = Variable::string_parameter(
-    1,
-    "format",
-    "auto",
-    "Record format: auto (.at2 is PEER NGA, anything else two-column text), text or at2",
-);
-/// The acceleration unit of a text record.
-pub const UNITS: Variable = Variable::string_parameter(
-    2,
-    "units",
-    "g",
-    "Acceleration unit of a text record: g (9.80665 m/s^2), m/s2 or cm/s2 (AT2 files are in g)",
-);
-/// The acceleration column of a text record.
-pub const COLUMN: Variable = Variable::integer_parameter(
-    3,
-    "column",
-    1,
-    // At least 1 (column 0 is the time); written as an interval so that the model description
+     path; two-column text (time s, acceleration) or PEER NGA .AT2");
+    /// The file format of the record.
+    pub FORMAT = string_parameter("format", "auto",
+        "Record format: auto (.at2 is PEER NGA, anything else two-column text), text or at2");
+    /// The acceleration unit of a text record.
+    pub UNITS = string_parameter("units", "g",
+        "Acceleration unit of a text record: g (9.80665 m/s^2), m/s2 or cm/s2 (AT2 files are in g)");
+    /// The acceleration column of a text record.
+    pub COLUMN = integer_parameter("column", 1, // At least 1 (column 0 is the time); written as an interval so that the model description
     // states min="1" whatever the layer writes for Range::Positive.
     Range::Between(1.0, i32::MAX as f64),
-    "0-based column of the acceleration in a text record (column 0 is the time, s)",
-);
-/// Scale factor on the record.
-pub const INTENSITY: Variable = Variable::parameter(
-    4,
-    "intensity",
-    1.0,
-    None,
-    Range::NonNegative,
-    "Scale factor on the record, dimensionless (0.4: the benchmark's 40 %)",
-);
-/// The zero tail after the record (s).
-pub const TAIL: Variable = Variable::parameter(
-    5,
-    "tail",
-    0.0,
-    Some("s"),
-    Range::NonNegative,
-    "Zeros after the record's last sample, s (the master's excitation.tail)",
-);
-/// The cut of the record (s), 0 for the whole record.
-pub const DURATION: Variable = Variable::parameter(
-    6,
-    "duration",
-    0.0,
-    Some("s"),
-    Range::NonNegative,
-    "Use only the first seconds of the record, s; 0: the whole record (the master's \
-     excitation.duration)",
-);
-/// Time of the last record sample played (s).
-pub const RECORD_END: Variable = Variable::calculated_parameter(
-    7,
-    "record_end",
-    Some("s"),
-    "Time of the last record sample played, where the zero tail begins, s",
-);
-/// End of the zero tail (s): the stop time of a run over the whole record.
-pub const END_TIME: Variable = Variable::calculated_parameter(
-    8,
-    "end_time",
-    Some("s"),
-    "End of the zero tail, record_end + tail, s after the first communication point: the stop \
-     time of a run over the whole record",
-);
-/// Peak |a_g| of the scaled record (m/s^2).
-pub const PGA: Variable = Variable::calculated_parameter(
-    9,
-    "pga",
-    Some("m/s2"),
-    "Peak ground acceleration of the played record, intensity included, m/s^2",
-);
-/// The ground acceleration (m/s^2).
-pub const A_G: Variable = Variable::output(
-    10,
-    "a_g",
-    Some("m/s2"),
-    &[],
-    "Ground acceleration at the current communication point, m/s^2",
-);
+        "0-based column of the acceleration in a text record (column 0 is the time, s)");
+    /// Scale factor on the record.
+    pub INTENSITY = parameter("intensity", 1.0, None, Range::NonNegative,
+        "Scale factor on the record, dimensionless (0.4: the benchmark's 40 %)");
+    /// The zero tail after the record (s).
+    pub TAIL = parameter("tail", 0.0, Some("s"), Range::NonNegative,
+        "Zeros after the record's last sample, s (the master's excitation.tail)");
+    /// The cut of the record (s), 0 for the whole record.
+    pub DURATION = parameter("duration", 0.0, Some("s"), Range::NonNegative,
+        "Use only the first seconds of the record, s; 0: the whole record (the master's \
+     excitation.duration)");
+    /// Time of the last record sample played (s).
+    pub RECORD_END = calculated_parameter("record_end", Some("s"),
+        "Time of the last record sample played, where the zero tail begins, s");
+    /// End of the zero tail (s): the stop time of a run over the whole record.
+    pub END_TIME = calculated_parameter("end_time", Some("s"),
+        "End of the zero tail, record_end + tail, s after the first communication point: the stop \
+     time of a run over the whole record");
+    /// Peak |a_g| of the scaled record (m/s^2).
+    pub PGA = calculated_parameter("pga", Some("m/s2"),
+        "Peak ground acceleration of the played record, intensity included, m/s^2");
+    /// The ground acceleration (m/s^2).
+    pub A_G = output("a_g", Some("m/s2"), [],
+        "Ground acceleration at the current communication point, m/s^2");
+}
 
 /// How the time since the first communication point is counted.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -206,9 +156,7 @@ impl Model for GroundMotionFmu {
         default_step: srths_numerics::SIM_STEP,
     };
 
-    const VARIABLES: &'static [Variable] = &[
-        RECORD, FORMAT, UNITS, COLUMN, INTENSITY, TAIL, DURATION, RECORD_END, END_TIME, PGA, A_G,
-    ];
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String> {
         Self::initialize_with_resources(values, None, msg)

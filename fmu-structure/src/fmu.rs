@@ -27,178 +27,59 @@ pub const MODULUS_RANGE: Range = Range::Between(1e6, 1e13);
 /// Physical range of the second moments of area I_c, I_b: 1e-12 to 10 m^4.
 pub const AREA_MOMENT_RANGE: Range = Range::Between(1e-12, 10.0);
 
-/// Beam length L_b (m).
-pub const L_B: Variable = Variable::parameter(
-    0,
-    "L_b",
-    N.l_b,
-    Some("m"),
-    LENGTH_RANGE,
-    "Beam length (bay width), m",
-);
-/// Column length L_c (m).
-pub const L_C: Variable = Variable::parameter(
-    1,
-    "L_c",
-    N.l_c,
-    Some("m"),
-    LENGTH_RANGE,
-    "Column length (story height), m",
-);
-/// Floor mass m (kg).
-pub const M: Variable = Variable::parameter(
-    2,
-    "m",
-    N.m,
-    Some("kg"),
-    MASS_RANGE,
-    "Mass of each floor, kg",
-);
-/// Modal damping ratio zeta.
-pub const ZETA: Variable = Variable::parameter(
-    3,
-    "zeta",
-    N.zeta,
-    None,
-    DAMPING_RANGE,
-    "Modal damping ratio, the same in all three modes (classical modal damping), dimensionless",
-);
-/// Young's modulus E (Pa).
-pub const E: Variable = Variable::parameter(
-    4,
-    "E",
-    N.e,
-    Some("Pa"),
-    MODULUS_RANGE,
-    "Young's modulus of the steel, Pa",
-);
-/// Column second moment of area I_c (m^4).
-pub const I_C: Variable = Variable::parameter(
-    5,
-    "I_c",
-    N.i_c,
-    Some("m4"),
-    AREA_MOMENT_RANGE,
-    "Second moment of area of a column, m^4",
-);
-/// Beam second moment of area I_b (m^4).
-pub const I_B: Variable = Variable::parameter(
-    6,
-    "I_b",
-    N.i_b,
-    Some("m4"),
-    AREA_MOMENT_RANGE,
-    "Second moment of area of a beam, m^4",
-);
-/// Ground acceleration a_g (m/s^2).
-pub const A_G: Variable = Variable::input(
-    7,
-    "a_g",
-    0.0,
-    Some("m/s2"),
-    "Ground acceleration, m/s^2, held over the step",
-);
-/// Damper force f (N).
-pub const F: Variable = Variable::input(
-    8,
-    "f",
-    0.0,
-    Some("N"),
-    "Damper force between ground and floor 1, opposing floor 1's motion, N, held over the step",
-);
-/// Floor displacements x[1..3] (m).
-pub const X: [Variable; 3] = [
-    Variable::output(
-        9,
-        "x[1]",
-        Some("m"),
-        &[],
-        "Floor 1 displacement relative to the ground, m",
-    ),
-    Variable::output(
-        10,
-        "x[2]",
-        Some("m"),
-        &[],
-        "Floor 2 displacement relative to the ground, m",
-    ),
-    Variable::output(
-        11,
-        "x[3]",
-        Some("m"),
-        &[],
-        "Floor 3 displacement relative to the ground, m",
-    ),
-];
-/// Floor velocities v[1..3] (m/s).
-pub const V: [Variable; 3] = [
-    Variable::output(
-        12,
-        "v[1]",
-        Some("m/s"),
-        &[],
-        "Floor 1 velocity relative to the ground, m/s",
-    ),
-    Variable::output(
-        13,
-        "v[2]",
-        Some("m/s"),
-        &[],
-        "Floor 2 velocity relative to the ground, m/s",
-    ),
-    Variable::output(
-        14,
-        "v[3]",
-        Some("m/s"),
-        &[],
-        "Floor 3 velocity relative to the ground, m/s",
-    ),
-];
-/// Relative floor accelerations a[1..3] (m/s^2): direct feedthrough from a_g and f.
-pub const A: [Variable; 3] = [
-    Variable::output(
-        15,
-        "a[1]",
-        Some("m/s2"),
-        &[7, 8],
-        "Floor 1 acceleration relative to the ground, m/s^2",
-    ),
-    Variable::output(
-        16,
-        "a[2]",
-        Some("m/s2"),
-        &[7, 8],
-        "Floor 2 acceleration relative to the ground, m/s^2",
-    ),
-    Variable::output(
-        17,
-        "a[3]",
-        Some("m/s2"),
-        &[7, 8],
-        "Floor 3 acceleration relative to the ground, m/s^2",
-    ),
-];
-/// Natural circular frequencies omega[1..3] (rad/s), ascending.
-pub const OMEGA: [Variable; 3] = [
-    Variable::calculated_parameter(
-        18,
-        "omega[1]",
-        Some("rad/s"),
-        "First natural circular frequency, rad/s",
-    ),
-    Variable::calculated_parameter(
-        19,
-        "omega[2]",
-        Some("rad/s"),
-        "Second natural circular frequency, rad/s",
-    ),
-    Variable::calculated_parameter(
-        20,
-        "omega[3]",
-        Some("rad/s"),
-        "Third natural circular frequency, rad/s",
-    ),
-];
+srths_fmi::variables! {
+    params StructureParams = StructureParams::NOMINAL;
+    /// Beam length L_b (m).
+    pub L_B => l_b = parameter("L_b", N.l_b, Some("m"), LENGTH_RANGE, "Beam length (bay width), m");
+    /// Column length L_c (m).
+    pub L_C => l_c = parameter("L_c", N.l_c, Some("m"), LENGTH_RANGE,
+        "Column length (story height), m");
+    /// Floor mass m (kg).
+    pub M => m = parameter("m", N.m, Some("kg"), MASS_RANGE, "Mass of each floor, kg");
+    /// Modal damping ratio zeta.
+    pub ZETA => zeta = parameter("zeta", N.zeta, None, DAMPING_RANGE,
+        "Modal damping ratio, the same in all three modes (classical modal damping), dimensionless");
+    /// Young's modulus E (Pa).
+    pub E => e = parameter("E", N.e, Some("Pa"), MODULUS_RANGE, "Young's modulus of the steel, Pa");
+    /// Column second moment of area I_c (m^4).
+    pub I_C => i_c = parameter("I_c", N.i_c, Some("m4"), AREA_MOMENT_RANGE,
+        "Second moment of area of a column, m^4");
+    /// Beam second moment of area I_b (m^4).
+    pub I_B => i_b = parameter("I_b", N.i_b, Some("m4"), AREA_MOMENT_RANGE,
+        "Second moment of area of a beam, m^4");
+    /// Ground acceleration a_g (m/s^2).
+    pub A_G = input("a_g", 0.0, Some("m/s2"), "Ground acceleration, m/s^2, held over the step");
+    /// Damper force f (N).
+    pub F = input("f", 0.0, Some("N"),
+        "Damper force between ground and floor 1, opposing floor 1's motion, N, held over the step");
+    /// Floor displacements x[1..3] (m).
+    pub X = [
+        output("x[1]", Some("m"), [], "Floor 1 displacement relative to the ground, m"),
+        output("x[2]", Some("m"), [], "Floor 2 displacement relative to the ground, m"),
+        output("x[3]", Some("m"), [], "Floor 3 displacement relative to the ground, m"),
+    ];
+    /// Floor velocities v[1..3] (m/s).
+    pub V = [
+        output("v[1]", Some("m/s"), [], "Floor 1 velocity relative to the ground, m/s"),
+        output("v[2]", Some("m/s"), [], "Floor 2 velocity relative to the ground, m/s"),
+        output("v[3]", Some("m/s"), [], "Floor 3 velocity relative to the ground, m/s"),
+    ];
+    /// Relative floor accelerations a[1..3] (m/s^2): direct feedthrough from a_g and f.
+    pub A = [
+        output("a[1]", Some("m/s2"), [A_G, F],
+            "Floor 1 acceleration relative to the ground, m/s^2"),
+        output("a[2]", Some("m/s2"), [A_G, F],
+            "Floor 2 acceleration relative to the ground, m/s^2"),
+        output("a[3]", Some("m/s2"), [A_G, F],
+            "Floor 3 acceleration relative to the ground, m/s^2"),
+    ];
+    /// Natural circular frequencies omega[1..3] (rad/s), ascending.
+    pub OMEGA = [
+        calculated_parameter("omega[1]", Some("rad/s"), "First natural circular frequency, rad/s"),
+        calculated_parameter("omega[2]", Some("rad/s"), "Second natural circular frequency, rad/s"),
+        calculated_parameter("omega[3]", Some("rad/s"), "Third natural circular frequency, rad/s"),
+    ];
+}
 
 /// The structure FMU model.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -223,15 +104,7 @@ impl Model for StructureFmu {
     ];
 
     fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String> {
-        let p = StructureParams {
-            l_b: values.real(&L_B),
-            l_c: values.real(&L_C),
-            m: values.real(&M),
-            zeta: values.real(&ZETA),
-            e: values.real(&E),
-            i_c: values.real(&I_C),
-            i_b: values.real(&I_B),
-        };
+        let p = StructureParams::from_values(values);
         let structure = Structure::new(&p)?;
         let w = structure.matrices().omega;
         msg.event(format!(
@@ -285,5 +158,14 @@ mod tests {
     #[test]
     fn variable_table_and_committed_model_description_agree() {
         srths_fmi::description::assert_model_consistent::<StructureFmu>(env!("CARGO_MANIFEST_DIR"));
+    }
+
+    #[test]
+    fn start_values_are_the_nominal_parameters() {
+        let values = Values::start(StructureFmu::VARIABLES);
+        assert_eq!(
+            StructureParams::from_values(&values),
+            StructureParams::NOMINAL
+        );
     }
 }

@@ -10,8 +10,9 @@
 //!
 //! What a model provides, and what the layer does with it:
 //!
-//! * a **variable table** ([`Model::VARIABLES`]): one [`Variable`] per scalar, with its value
-//!   reference (its position in the table), causality, unit, start value and physical range.
+//! * a **variable table** ([`Model::VARIABLES`]), declared once with [`srths_fmi::variables!`]:
+//!   one [`Variable`] per scalar, with its causality, unit, start value and physical range; its
+//!   value reference is its position in the table, counted by the macro.
 //!   The model description is generated from it ([`srths_fmi::model_description`]); the layer
 //!   checks every value the environment sets against its type and range, so the model never
 //!   sees a non-finite time constant or a Real written into an Integer;
@@ -66,51 +67,36 @@ use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 
 // ---- The variable table ----------------------------------------------------------------------
 //
-// One `const` per variable, so the model reads and writes its values by name
-// (`values.real(&T)`), never by a bare number. The first argument is the value reference; the
-// layer requires it to equal the variable's position in `VARIABLES` below. Units must be in
-// `srths_fmi::units::UNITS` (the model description carries their SI base units); `None` means
-// dimensionless. The description strings go into the model description: state the unit there
-// too, tools show it to users.
+// One line per variable, in `srths_fmi::variables!`: it defines a `const` per variable, so the
+// model reads and writes its values by name (`values.real(&T)`), never by a bare number; the
+// value references (the positions, in the order written); `VARIABLES`, the whole table; and,
+// from the `params` line and the `=> field` annotations, `Lag::from_values`. A bad table (two
+// variables with one name, a dependency on a name that is not an input, a start value out of
+// its range, an unknown unit) fails `cargo build`. Units must be in `srths_fmi::units::UNITS`
+// (the model description carries their SI base units); `None` means dimensionless. The
+// description strings go into the model description: state the unit there too, tools show it
+// to users.
 
-/// Time constant T (s): a parameter, strictly positive (the layer rejects 0, negative and
-/// non-finite values when they are set).
-pub const T: Variable =
-    Variable::parameter(0, "T", 1.0, Some("s"), Range::Positive, "Time constant, s");
-/// Static gain K (dimensionless): a parameter, any finite value.
-pub const K: Variable = Variable::parameter(
-    1,
-    "K",
-    1.0,
-    None,
-    Range::Any,
-    "Static gain from u to y, dimensionless",
-);
-/// Initial output y0 (m): a parameter.
-pub const Y0: Variable = Variable::parameter(
-    2,
-    "y0",
-    0.0,
-    Some("m"),
-    Range::Any,
-    "Output at the start time, m",
-);
-/// Corner frequency 1/T (rad/s): a calculated parameter, computed from T at initialisation.
-pub const OMEGA_C: Variable =
-    Variable::calculated_parameter(3, "omega_c", Some("rad/s"), "Corner frequency 1/T, rad/s");
-/// Input u (m), held constant over each communication step.
-pub const U: Variable = Variable::input(4, "u", 0.0, Some("m"), "Input, m");
-/// Output y (m). It depends on the state only: no direct feedthrough from u (`&[]`).
-pub const Y: Variable = Variable::output(5, "y", Some("m"), &[], "Output, m");
-/// Output dy/dt (m/s) = (K u - y) / T. It depends on u at the same communication point: direct
-/// feedthrough, declared by listing u's value reference.
-pub const DY: Variable = Variable::output(
-    6,
-    "dy",
-    Some("m/s"),
-    &[U.vr],
-    "Rate of change of the output, m/s",
-);
+srths_fmi::variables! {
+    // `from_values` starts from this value and reads every field named below.
+    params Lag = Lag { t: 1.0, k: 1.0, y: 0.0 };
+    /// Time constant T (s): a parameter, strictly positive (the layer rejects 0, negative and
+    /// non-finite values when they are set).
+    pub T => t = parameter("T", 1.0, Some("s"), Range::Positive, "Time constant, s");
+    /// Static gain K (dimensionless): a parameter, any finite value.
+    pub K => k = parameter("K", 1.0, None, Range::Any, "Static gain from u to y, dimensionless");
+    /// Initial output y0 (m): a parameter.
+    pub Y0 => y = parameter("y0", 0.0, Some("m"), Range::Any, "Output at the start time, m");
+    /// Corner frequency 1/T (rad/s): a calculated parameter, computed from T at initialisation.
+    pub OMEGA_C = calculated_parameter("omega_c", Some("rad/s"), "Corner frequency 1/T, rad/s");
+    /// Input u (m), held constant over each communication step.
+    pub U = input("u", 0.0, Some("m"), "Input, m");
+    /// Output y (m). It depends on the state only: no direct feedthrough from u (`[]`).
+    pub Y = output("y", Some("m"), [], "Output, m");
+    /// Output dy/dt (m/s) = (K u - y) / T. It depends on u at the same communication point:
+    /// direct feedthrough, declared by naming u.
+    pub DY = output("dy", Some("m/s"), [U], "Rate of change of the output, m/s");
+}
 
 // ---- The model -------------------------------------------------------------------------------
 
@@ -144,18 +130,14 @@ impl Model for Lag {
         default_step: 1.0 / 64.0,
     };
 
-    // The table, in value-reference order.
-    const VARIABLES: &'static [Variable] = &[T, K, Y0, OMEGA_C, U, Y, DY];
+    // The table that `variables!` generated, in value-reference order.
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String> {
         // Each value has already been checked against its own range. Checks that involve
         // several parameters go here and return Err naming them (fmi2ExitInitializationMode
         // then fails with that message).
-        let lag = Lag {
-            t: values.real(&T),
-            k: values.real(&K),
-            y: values.real(&Y0),
-        };
+        let lag = Lag::from_values(values);
         msg.event(format!("corner frequency {:.4} rad/s", 1.0 / lag.t));
         Ok(lag)
     }
