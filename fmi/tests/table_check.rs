@@ -1,0 +1,9 @@
+//! A bad variable table fails `cargo build`, not a run: each file in `tests/ui/` declares a table
+//! with [`srths_fmi::variables!`] that breaks one rule, and must not compile, with the compiler
+//! output in the `.stderr` beside it (rewrite with `TRYBUILD=overwrite` after a deliberate
+//! change of a message).
+
+#[test]
+fn bad_variable_tables_do_not_compile() {
+    trybuild::TestCases::new().compile_fail("tests/ui/*.rs");
+}
