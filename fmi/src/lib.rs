@@ -1,6 +1,8 @@
 //! The FMI 2.0 Co-Simulation export layer of srths.
 //!
-//! A model implements the safe [`Model`] trait (its variable table, initialise, calculate
+//! A model declares its variables once with [`variables!`] (the constants, value references,
+//! `depends_on` by name, the table, its compile-time check and the parameter struct's
+//! `from_values`) and implements the safe [`Model`] trait (its variable table, initialise, calculate
 //! outputs, do a step; its state is serde-serialisable); this crate owns everything else: the
 //! instances, the FMI 2.0 state machine ([`instance`]), the C API with its pointer checks and
 //! panic barrier ([`abi`]), and the model description generated from the variable table

@@ -134,7 +134,8 @@ impl Range {
 pub struct Variable {
     /// Structured name (`x[1]`, `actuator.b0`).
     pub name: &'static str,
-    /// Value reference; the layer requires it to equal the variable's position in the table.
+    /// Value reference; the layer requires it to equal the variable's position in the table
+    /// ([`crate::variables!`] counts it).
     pub vr: u32,
     /// Type and start value.
     pub kind: Kind,
@@ -313,21 +314,21 @@ impl Variable {
 pub fn check_table(vars: &[Variable]) -> Result<(), String> {
     check_table_const(vars).map_err(|(i, rule)| {
         let v = &vars[i];
-        let detail = match v.kind {
-            Kind::Real(Some(x)) => v.range.check(x).err(),
-            Kind::Integer(Some(x)) => v.range.check(x as f64).err(),
+        let detail = match (rule, v.kind, v.unit) {
+            (START_OUT_OF_RANGE, Kind::Real(Some(x)), _) => v.range.check(x).err(),
+            (START_OUT_OF_RANGE, Kind::Integer(Some(x)), _) => v.range.check(x as f64).err(),
+            (UNKNOWN_UNIT, _, Some(u)) => Some(format!("'{u}'")),
             _ => None,
         };
         match detail {
-            Some(d) if rule == START_OUT_OF_RANGE => {
-                format!("variable '{}' (vr {}): {rule}: {d}", v.name, v.vr)
-            }
-            _ => format!("variable '{}' (vr {}): {rule}", v.name, v.vr),
+            Some(d) => format!("variable '{}' (vr {}): {rule}: {d}", v.name, v.vr),
+            None => format!("variable '{}' (vr {}): {rule}", v.name, v.vr),
         }
     })
 }
 
 const START_OUT_OF_RANGE: &str = "start value outside its range";
+const UNKNOWN_UNIT: &str = "unit is not in the unit table";
 
 /// [`check_table`] as a `const fn`, for a compile-time assertion over a table: the error is the
 /// position of the first offending variable and the rule it breaks.
@@ -386,7 +387,7 @@ pub const fn check_table_const(vars: &[Variable]) -> Result<(), (usize, &'static
                 return Err((i, "only Real variables carry a unit"));
             }
             if crate::units::index(u).is_none() {
-                return Err((i, "unit is not in the unit table"));
+                return Err((i, UNKNOWN_UNIT));
             }
         }
         if !v.depends_on.is_empty() && !matches!(v.causality, C::Output) {
@@ -548,9 +549,23 @@ mod tests {
         assert!(check_table(&bad).unwrap_err().contains("not an input"));
         let mut bad = good;
         bad[0].unit = Some("furlong");
-        assert!(check_table(&bad).unwrap_err().contains("unit table"));
+        assert!(
+            check_table(&bad)
+                .unwrap_err()
+                .contains("unit table: 'furlong'")
+        );
         let mut bad = good;
         bad[3].name = "L";
         assert!(check_table(&bad).unwrap_err().contains("duplicate"));
+        let mut bad = good;
+        bad[2].depends_on = &[1, 1];
+        assert!(
+            check_table(&bad)
+                .unwrap_err()
+                .contains("strictly ascending")
+        );
+        let mut bad = good;
+        bad[1].name = "u y";
+        assert!(check_table(&bad).unwrap_err().contains("structured name"));
     }
 }
