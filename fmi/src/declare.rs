@@ -113,8 +113,8 @@ pub const fn assert_table(vars: &[Variable]) {
 /// arguments without the value reference, or `NAME = [constructor(...), ...];` for an array of
 /// variables (`x[1]`, `x[2]`, ...). Entries may carry doc comments and a visibility. The value
 /// references are the positions in the table, in the order written. An `output` names its
-/// direct-feedthrough inputs in brackets, `output("a", Some("m"), [A_G, F], "...")`, so an
-/// unknown name does not compile. The macro defines the constants, `VARIABLES` (the whole table,
+/// direct-feedthrough inputs in brackets, `output("a", Some("m"), [A_G, F], "...")` (an array
+/// element as `X[0]`), so an unknown name does not compile. The macro defines the constants, `VARIABLES` (the whole table,
 /// for [`crate::Model::VARIABLES`]), and a `const` assertion running
 /// [`crate::variable::check_table_const`], so a bad table (a duplicate name, a dependency that
 /// is not an input, a start value out of its range, an unknown unit) fails the build.
@@ -188,8 +188,11 @@ macro_rules! variables {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __variable {
-    (output, $vr:expr; $name:expr, $unit:expr, [$($dep:ident),* $(,)?], $desc:expr $(,)?) => {
+    (output, $vr:expr; $name:expr, $unit:expr, [$($dep:expr),* $(,)?], $desc:expr $(,)?) => {
         $crate::Variable::output($vr, $name, $unit, &[$($dep.vr),*], $desc)
+    };
+    (output, $($rest:tt)*) => {
+        compile_error!("an output names its direct-feedthrough inputs in brackets: [A_G, F]")
     };
     ($ctor:ident, $vr:expr; $($arg:expr),* $(,)?) => {
         $crate::Variable::$ctor($vr, $($arg),*)
