@@ -20,8 +20,8 @@ srths_fmi::variables! {
     /// The record played: the built-in one, a file in `resources/` or an absolute path.
     pub RECORD = string_parameter("record", BUILT_IN_RECORD,
         "Record played: builtin:elcentro_1940_ns (El Centro 1940 N-S, in g), a file name in the \
-     FMU's resources/ folder (resources/elcentro_1940_ns.txt is the same record), or an absolute \
-     path; two-column text (time s, acceleration) or PEER NGA .AT2");
+         FMU's resources/ folder (resources/elcentro_1940_ns.txt is the same record), or an absolute \
+         path; two-column text (time s, acceleration) or PEER NGA .AT2");
     /// The file format of the record.
     pub FORMAT = string_parameter("format", "auto",
         "Record format: auto (.at2 is PEER NGA, anything else two-column text), text or at2");
@@ -29,9 +29,9 @@ srths_fmi::variables! {
     pub UNITS = string_parameter("units", "g",
         "Acceleration unit of a text record: g (9.80665 m/s^2), m/s2 or cm/s2 (AT2 files are in g)");
     /// The acceleration column of a text record.
-    pub COLUMN = integer_parameter("column", 1, // At least 1 (column 0 is the time); written as an interval so that the model description
+    // At least 1 (column 0 is the time); written as an interval so that the model description
     // states min="1" whatever the layer writes for Range::Positive.
-    Range::Between(1.0, i32::MAX as f64),
+    pub COLUMN = integer_parameter("column", 1, Range::Between(1.0, i32::MAX as f64),
         "0-based column of the acceleration in a text record (column 0 is the time, s)");
     /// Scale factor on the record.
     pub INTENSITY = parameter("intensity", 1.0, None, Range::NonNegative,
@@ -42,14 +42,14 @@ srths_fmi::variables! {
     /// The cut of the record (s), 0 for the whole record.
     pub DURATION = parameter("duration", 0.0, Some("s"), Range::NonNegative,
         "Use only the first seconds of the record, s; 0: the whole record (the master's \
-     excitation.duration)");
+         excitation.duration)");
     /// Time of the last record sample played (s).
     pub RECORD_END = calculated_parameter("record_end", Some("s"),
         "Time of the last record sample played, where the zero tail begins, s");
     /// End of the zero tail (s): the stop time of a run over the whole record.
     pub END_TIME = calculated_parameter("end_time", Some("s"),
         "End of the zero tail, record_end + tail, s after the first communication point: the stop \
-     time of a run over the whole record");
+         time of a run over the whole record");
     /// Peak |a_g| of the scaled record (m/s^2).
     pub PGA = calculated_parameter("pga", Some("m/s2"),
         "Peak ground acceleration of the played record, intensity included, m/s^2");

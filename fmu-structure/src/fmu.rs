@@ -98,10 +98,7 @@ impl Model for StructureFmu {
         default_step: SIM_STEP,
     };
 
-    const VARIABLES: &'static [Variable] = &[
-        L_B, L_C, M, ZETA, E, I_C, I_B, A_G, F, X[0], X[1], X[2], V[0], V[1], V[2], A[0], A[1],
-        A[2], OMEGA[0], OMEGA[1], OMEGA[2],
-    ];
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String> {
         let p = StructureParams::from_values(values);
