@@ -36,7 +36,8 @@ fn entry<M: Model>() -> Entry {
     }
 }
 
-/// The models srths builds as FMUs, available in-process.
+/// The models srths builds as FMUs, available in-process: those of the registry `fmus.toml`, in
+/// its order (the test `models_are_the_registry_fmus` fails when they differ).
 fn models() -> [Entry; 4] {
     [
         entry::<fmu_structure::fmu::StructureFmu>(),
@@ -245,5 +246,24 @@ impl Backend for RustBackend {
         Ok(Box::new(InProcessFactory {
             units: self.units.clone(),
         }))
+    }
+}
+
+#[cfg(test)]
+mod registry_tests {
+    /// A model added to `fmus.toml` and not to [`super::models`] (or the other way round) fails
+    /// here, instead of the in-process back end silently not knowing it.
+    #[test]
+    fn models_are_the_registry_fmus() {
+        let registry: Vec<String> = srths_registry::load()
+            .unwrap_or_else(|e| panic!("{e}"))
+            .into_iter()
+            .map(|f| f.model_identifier)
+            .collect();
+        let listed: Vec<&str> = super::models().iter().map(|m| m.id).collect();
+        assert_eq!(
+            listed, registry,
+            "rust_backend::models() must list the FMUs of fmus.toml in its order"
+        );
     }
 }

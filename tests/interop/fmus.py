@@ -1,13 +1,16 @@
 """The FMUs under test, where scripts/build-fmus puts them, and the simulation cases.
 
-`FMUS`: each FMU by modelIdentifier, with the cargo package and example of its in-process Rust
-reference run (`<crate>/examples/reference.rs`, see reference_runner.rs). `CASES`: the
+`ALL_FMUS`: every FMU of the registry `fmus.toml` (the workspace root), by modelIdentifier.
+`FMUS`: those with an in-process Rust reference run (`reference` in the registry: an example of
+the model crate, `<crate>/examples/reference.rs` on tests/reference-runner), with the
+cargo package and example. `CASES`: the
 simulation cases, each an FMU under one stimulus (`stimuli.py`) with the check that the
 stimulus reaches what the case is there for (`exercised`, on the Rust reference run). The
 first case of an FMU is its default (the container test runs it).
 """
 
 import os
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -29,11 +32,17 @@ class Reference:
     example: str
 
 
-#: modelIdentifier -> its Rust reference run.
+with open(ROOT / "fmus.toml", "rb") as registry:
+    _REGISTRY = tomllib.load(registry)["fmu"]
+
+#: Every FMU of fmus.toml, by modelIdentifier, in its order.
+ALL_FMUS = [entry["model_identifier"] for entry in _REGISTRY]
+
+#: modelIdentifier -> its Rust reference run, for the FMUs of fmus.toml that have one.
 FMUS = {
-    "srths_structure": Reference("fmu-structure", "structure_reference"),
-    "srths_damper": Reference("fmu-damper", "damper_reference"),
-    "srths_controller": Reference("fmu-controller", "controller_reference"),
+    entry["model_identifier"]: Reference(entry["crate"], entry["reference"])
+    for entry in _REGISTRY
+    if "reference" in entry
 }
 
 

@@ -1,5 +1,5 @@
 """Runs the in-process Rust reference of an FMU (`<crate>/examples/reference.rs`, the master
-loop of reference_runner.rs) on the inputs of a case.
+loop of the srths-reference-runner crate, tests/reference-runner) on the inputs of a case.
 
 The example binaries are the ones scripts/test builds next to the FMUs (release, in
 $CARGO_TARGET_DIR or target/), run directly: a `cargo run` here could rebuild them from sources

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from fmus import FMU_DIR, FMUS
+from fmus import ALL_FMUS, FMU_DIR
 
 #: The oldest glibc the FMUs support.
 GLIBC = (2, 17)
@@ -67,9 +67,9 @@ def glibc_version(version: str) -> tuple[int, ...] | None:
 
 def shipped_binaries(tmp_path: Path) -> dict[str, Path]:
     """Every binaries/linux64/*.so of every FMU in FMU_DIR, extracted, by `<fmu>/<binary>`;
-    fails unless each FMU of fmus.FMUS is there."""
+    fails unless each FMU of fmus.ALL_FMUS (fmus.toml) is there."""
     fmus = sorted(FMU_DIR.glob("*.fmu"))
-    missing = sorted(set(FMUS) - {fmu.stem for fmu in fmus})
+    missing = sorted(set(ALL_FMUS) - {fmu.stem for fmu in fmus})
     if missing:
         pytest.fail(f"{missing} missing in {FMU_DIR}: run scripts/build-fmus first (scripts/test does)")
     binaries = {}

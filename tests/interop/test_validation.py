@@ -23,11 +23,11 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from fmus import FMUS, ROOT, fmu_path
+from fmus import ALL_FMUS, ROOT, fmu_path
 from tools import error_lines, run_tool
 
-#: Every packaged FMU: the simulated substructures and the ground motion.
-VALIDATED = [*FMUS, "srths_ground_motion"]
+#: Every packaged FMU (fmus.toml): the simulated substructures and the ground motion.
+VALIDATED = ALL_FMUS
 
 #: The srths binary of the workspace (built by scripts/test before the interop tests).
 SRTHS = os.path.join(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"), "release", "srths")

@@ -1,7 +1,9 @@
 //! Packages the srths FMUs: for each model, zips its generated `modelDescription.xml`, the
 //! release shared library as `binaries/linux64/<modelIdentifier>.so`, its documentation and its
-//! resources (the ground-motion FMU's `resources/elcentro_1940_ns.txt`) into
-//! `<out>/<modelIdentifier>.fmu`. Run by `scripts/build-fmus` after the release build.
+//! resources (`resources` in `fmus.toml`, e.g. the ground-motion FMU's
+//! `resources/elcentro_1940_ns.txt`) into `<out>/<modelIdentifier>.fmu`, for every FMU of
+//! `fmus.toml` (the list is generated from it by build.rs). Run by `scripts/build-fmus` after the
+//! release build.
 //!
 //! Usage: `srths-package <cargo target dir> <output dir>`
 
@@ -11,6 +13,8 @@ use std::path::{Path, PathBuf};
 
 use srths_fmi::Model;
 use zip::write::SimpleFileOptions;
+
+include!(concat!(env!("OUT_DIR"), "/fmus.rs"));
 
 /// Zips the FMU of `M`, with `resources` as (name inside `resources/`, content).
 fn package<M: Model>(
@@ -65,21 +69,7 @@ fn main() {
         eprintln!("cannot create {}: {e}", out.display());
         std::process::exit(1);
     }
-    let results = [
-        package::<fmu_structure::fmu::StructureFmu>(target, out, &[]),
-        package::<fmu_damper::fmu::DamperFmu>(target, out, &[]),
-        package::<fmu_controller::fmu::ControllerFmu>(target, out, &[]),
-        // The built-in record as a file too, so that record = "elcentro_1940_ns.txt" plays it
-        // from resources/ (and a user sees the format by example).
-        package::<fmu_ground_motion::fmu::GroundMotionFmu>(
-            target,
-            out,
-            &[(
-                "elcentro_1940_ns.txt",
-                srths_record::record::DEFAULT_RECORD_TEXT.as_bytes(),
-            )],
-        ),
-    ];
+    let results = package_all(target, out);
     let mut failed = false;
     for r in results {
         match r {

@@ -1,8 +1,8 @@
 //! Across FMUs: a state serialised by one FMU is rejected by every other one.
 
-use srths_abi_tests::checks::{Case, foreign_fmu_state_is_rejected};
+use srths_abi_tests::checks::{Case, assert_one_case_per_fmu, foreign_fmu_state_is_rejected};
 
-const FMUS: [Case; 4] = [
+const FMUS: &[Case] = &[
     Case {
         fmu: "structure",
         positive_parameters: &[],
@@ -31,7 +31,8 @@ const FMUS: [Case; 4] = [
 
 #[test]
 fn a_state_of_another_fmu_is_rejected() {
-    for a in &FMUS {
+    assert_one_case_per_fmu("cross.rs", FMUS);
+    for a in FMUS {
         for b in FMUS.iter().filter(|b| b.fmu != a.fmu) {
             foreign_fmu_state_is_rejected(a, b);
         }

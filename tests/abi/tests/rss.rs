@@ -36,6 +36,7 @@ const FMUS: &[Case] = &[
 
 #[test]
 fn instantiate_free_cycles_keep_resident_memory_flat() {
+    checks::assert_one_case_per_fmu("rss.rs", FMUS);
     for case in FMUS {
         let (before, after) = checks::instantiate_free_cycles(case, 500, CYCLES);
         let growth = after as i64 - before as i64;

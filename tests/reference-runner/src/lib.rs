@@ -1,9 +1,8 @@
 //! The in-process reference runs of the interoperability tests (tests/interop): one plain-Rust
 //! substructure stepped exactly as an FMI 2.0 co-simulation master steps its FMU, from an input
-//! CSV to an output CSV. Shared, through `#[path]`, by the `*_reference` examples of
-//! fmu-structure, fmu-damper and fmu-controller (three crates with no common dependency for
-//! test code); each example only says how its substructure takes inputs and shows outputs
-//! ([`Subject`]).
+//! CSV to an output CSV. The `*_reference` examples of the model crates (`reference` in
+//! fmus.toml: fmu-structure, fmu-damper, fmu-controller) depend on it; each example only says how
+//! its substructure takes inputs and shows outputs ([`Subject`]) and calls [`run`].
 //!
 //! Usage of every example: `<example> <input.csv> <output.csv>`.
 //!
@@ -29,7 +28,6 @@ use std::process::ExitCode;
 pub const FIXED_STEP_TOLERANCE: f64 = 1e-9;
 
 /// One output value, typed as the FMU's output variable.
-#[allow(dead_code)] // every including example constructs only the variants of its outputs
 #[derive(Clone, Copy, Debug)]
 pub enum Value {
     Real(f64),
@@ -52,7 +50,7 @@ pub trait Subject<const N: usize, const M: usize> {
 /// The example's `main`: reads the arguments, builds the subject with `build`, runs it in the
 /// master order over the input CSV and writes the output CSV. Errors go to stderr with exit
 /// status 1 (2 for a usage error).
-pub fn main<S: Subject<N, M>, const N: usize, const M: usize>(
+pub fn run<S: Subject<N, M>, const N: usize, const M: usize>(
     build: impl FnOnce() -> Result<S, String>,
 ) -> ExitCode {
     let mut args = std::env::args();
