@@ -54,9 +54,10 @@ struct File {
     fmu: Vec<Fmu>,
 }
 
-/// The workspace root.
+/// The workspace root (canonical when it can be resolved, for readable messages).
 pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    root.canonicalize().unwrap_or(root)
 }
 
 /// The registry file, `<workspace>/fmus.toml`.

@@ -22,20 +22,6 @@ pub struct Case {
     pub steps: usize,
 }
 
-/// Asserts that `cases` has exactly one case for each FMU of the registry ([`crate::FMUS`]): a
-/// suite that iterates its cases then covers every FMU, and an FMU added to `fmus.toml` without
-/// a case fails here instead of going untested.
-pub fn assert_one_case_per_fmu(suite: &str, cases: &[Case]) {
-    let mut covered: Vec<&str> = cases.iter().map(|c| c.fmu).collect();
-    covered.sort_unstable();
-    let mut registered = crate::FMUS.to_vec();
-    registered.sort_unstable();
-    assert_eq!(
-        covered, registered,
-        "{suite}: one case per FMU of fmus.toml (left: the cases, right: the registry)"
-    );
-}
-
 impl Case {
     /// The loaded FMU.
     pub fn fmu(&self) -> &'static Fmu {

@@ -4,6 +4,7 @@
 //! for the GUID and the value references (by name), and offers generic checks ([`checks`])
 //! that each FMU's test file runs with a few lines.
 
+pub mod cases;
 pub mod checks;
 pub mod description;
 pub mod ffi;

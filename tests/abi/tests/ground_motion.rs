@@ -14,13 +14,7 @@ use srths_abi_tests::{Instance, Options, assert_one_error};
 use std::ffi::CString;
 use std::path::PathBuf;
 
-pub const CASE: Case = Case {
-    fmu: "ground_motion",
-    positive_parameters: &[],
-    inputs: &[],
-    // 0.25 s of El Centro.
-    steps: 1024,
-};
+const CASE: Case = srths_abi_tests::cases::GROUND_MOTION;
 
 srths_abi_tests::abi_checks!(@tests CASE;
     life_cycle,

@@ -4,13 +4,7 @@
 use srths_abi_tests::checks::{self, Case};
 use srths_abi_tests::{Instance, VarType};
 
-pub const CASE: Case = Case {
-    fmu: "structure",
-    positive_parameters: &["L_b", "L_c", "m", "zeta"],
-    // 2 m/s^2 ground acceleration at 1.5 Hz and a 200 N damper force at 4 Hz.
-    inputs: &[("a_g", 2.0, 1.5), ("f", 200.0, 4.0)],
-    steps: 1024,
-};
+const CASE: Case = srths_abi_tests::cases::STRUCTURE;
 
 srths_abi_tests::abi_checks!(CASE);
 
