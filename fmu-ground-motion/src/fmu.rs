@@ -16,6 +16,12 @@ use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 use srths_record::record::BUILT_IN_RECORD;
 use srths_record::{AccelUnit, GroundMotion, Record, RecordFormat};
 
+/// Largest scale factor on the record (100 times the record: beyond any physical ground motion).
+const MAX_INTENSITY: f64 = 100.0;
+/// Longest tail or cut (s): a run of the master's longest excitation,
+/// [`srths_record::excitation::MAX_SAMPLES`] steps at 4096 Hz (32,768 s).
+const MAX_SECONDS: f64 = srths_record::excitation::MAX_SAMPLES as f64 * srths_numerics::SIM_STEP;
+
 srths_fmi::variables! {
     /// The record played: the built-in one, a file in `resources/` or an absolute path.
     pub RECORD = string_parameter("record", BUILT_IN_RECORD,
@@ -34,13 +40,13 @@ srths_fmi::variables! {
     pub COLUMN = integer_parameter("column", 1, Range::Between(1.0, i32::MAX as f64),
         "0-based column of the acceleration in a text record (column 0 is the time, s)");
     /// Scale factor on the record.
-    pub INTENSITY = parameter("intensity", 1.0, None, Range::NonNegative,
+    pub INTENSITY = parameter("intensity", 1.0, None, Range::Between(0.0, MAX_INTENSITY),
         "Scale factor on the record, dimensionless (0.4: the benchmark's 40 %)");
     /// The zero tail after the record (s).
-    pub TAIL = parameter("tail", 0.0, Some("s"), Range::NonNegative,
+    pub TAIL = parameter("tail", 0.0, Some("s"), Range::Between(0.0, MAX_SECONDS),
         "Zeros after the record's last sample, s (the master's excitation.tail)");
     /// The cut of the record (s), 0 for the whole record.
-    pub DURATION = parameter("duration", 0.0, Some("s"), Range::NonNegative,
+    pub DURATION = parameter("duration", 0.0, Some("s"), Range::Between(0.0, MAX_SECONDS),
         "Use only the first seconds of the record, s; 0: the whole record (the master's \
          excitation.duration)");
     /// Time of the last record sample played (s).

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.GroundMotion" guid="{dc3b47eb-8069-5897-6e2d-2bb56e819eb8}" description="Ground motion of the srths hybrid model: a record (El Centro 1940 N-S by default) scaled, cut, extended by a zero tail and interpolated linearly, as a_g in m/s^2" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.GroundMotion" guid="{8900a758-53b4-b2e1-b524-305fa6096db8}" description="Ground motion of the srths hybrid model: a record (El Centro 1940 N-S by default) scaled, cut, extended by a zero tail and interpolated linearly, as a_g in m/s^2" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_ground_motion" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
@@ -31,15 +31,15 @@
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="intensity" valueReference="4" description="Scale factor on the record, dimensionless (0.4: the benchmark&apos;s 40 %)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="1.0"/>
+      <Real min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="tail" valueReference="5" description="Zeros after the record&apos;s last sample, s (the master&apos;s excitation.tail)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="0.0"/>
+      <Real unit="s" min="0.0" max="32768.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="duration" valueReference="6" description="Use only the first seconds of the record, s; 0: the whole record (the master&apos;s excitation.duration)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="0.0"/>
+      <Real unit="s" min="0.0" max="32768.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="record_end" valueReference="7" description="Time of the last record sample played, where the zero tail begins, s" causality="calculatedParameter" variability="fixed" initial="calculated">
