@@ -10,7 +10,7 @@
 //! population points, on the unconstrained map z = lo + (hi - lo) sigmoid(w) of the box.
 //!
 //! Each fact is declared once: the kernel family ([`MaternFamily`] and the compile-time
-//! [`Matern`] shapes the hot loops are generic over), the trend ([`Trend`]) and the
+//! `Matern` shapes the hot loops are generic over), the trend ([`Trend`]) and the
 //! standardisation ([`Standardiser`]) serve the fit, the likelihood (`kriging_likelihood`) and
 //! the mean predictor (`kriging_mean`) alike. A [`Kriging`] model is built by one constructor,
 //! [`Kriging::with_theta`], and read through accessors, so its caches cannot drift from its
