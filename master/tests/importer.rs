@@ -258,7 +258,7 @@ fn an_invalid_parameter_is_an_error_naming_instance_function_and_reason() {
     let text = instance.set_real(&[m], &[-5.0]).unwrap_err().to_string();
     assert!(
         text.starts_with("instance \"bad mass\": fmi2SetReal returned fmi2Error; FMU log: ")
-            && text.contains("-5 is not positive"),
+            && text.contains("-5 is outside"),
         "{text}"
     );
 }

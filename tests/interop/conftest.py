@@ -54,7 +54,7 @@ class Runs:
         """(times, inputs, libcosim result) on the libcosim grid."""
         def compute():
             times, inputs = self.libcosim_grid(case)
-            return times, inputs, runs.libcosim_run(fmu_path(case.fmu), LIBCOSIM_STEP_NS, inputs)
+            return times, inputs, runs.libcosim_run(fmu_path(case.fmu), LIBCOSIM_STEP_NS, len(times) - 1, inputs)
         return self._cached(("libcosim", case.id), compute)
 
     def reference(self, case: Case, grid: str):

@@ -70,6 +70,8 @@ CASES = [
          stimuli.controller_tracking_exercised),
     Case("srths_controller", "constrained", stimuli.controller_constrained_inputs,
          stimuli.controller_constrained_exercised),
+    Case("srths_ground_motion", "elcentro", stimuli.ground_motion_inputs,
+         stimuli.ground_motion_exercised),
 ]
 CASE_IDS = [case.id for case in CASES]
 

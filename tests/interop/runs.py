@@ -69,8 +69,17 @@ def libcosim_times(step_ns: int, steps: int) -> np.ndarray:
     return np.array([k * step_ns / NS for k in range(steps + 1)])
 
 
-def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """libcosim with the FMU as its only slave at a fixed step of `step_ns` nanoseconds.
+def input_columns(inputs: dict[str, np.ndarray], points: int) -> np.ndarray:
+    """The inputs as a (points, number of inputs) array, in `inputs` order (an FMU may have
+    none)."""
+    if not inputs:
+        return np.zeros((points, 0))
+    return np.column_stack([np.asarray(v, dtype=np.float64) for v in inputs.values()])
+
+
+def libcosim_run(fmu: Path, step_ns: int, steps: int, inputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """libcosim with the FMU as its only slave for `steps` fixed steps of `step_ns` nanoseconds
+    (`inputs` has steps + 1 samples of each input; an FMU may have none).
 
     The inputs of t_0 are set as initial values; before step k the override manipulator sets
     the inputs of t_k (held by the FMU over the step). A time-series observer records the Real
@@ -86,7 +95,7 @@ def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict
     from libcosimpy.CosimSlave import CosimLocalSlave
 
     log_output_level(CosimLogLevel.WARNING)
-    steps = len(next(iter(inputs.values()))) - 1
+    assert all(len(v) == steps + 1 for v in inputs.values()), "one input sample per point"
     execution = CosimExecution.from_step_size(step_size=step_ns)
     slave = CosimLocalSlave(fmu_path=str(fmu), instance_name="slave")
     index = execution.add_local_slave(local_slave=slave)
@@ -110,11 +119,12 @@ def libcosim_run(fmu: Path, step_ns: int, inputs: dict[str, np.ndarray]) -> dict
     boolean_rows = []
 
     input_refs = [references[name] for name in inputs]
-    columns = np.column_stack([np.asarray(v, dtype=np.float64) for v in inputs.values()])
+    columns = input_columns(inputs, steps + 1)
     for ref, value in zip(input_refs, columns[0]):
         assert execution.real_initial_value(index, ref, float(value))
     for k in range(steps):
-        assert manipulator.slave_real_values(index, input_refs, columns[k].tolist())
+        if input_refs:
+            assert manipulator.slave_real_values(index, input_refs, columns[k].tolist())
         assert execution.step(step_count=1), f"libcosim step {k} failed"
         if booleans:
             boolean_rows.append(last.last_boolean_values(index, booleans))
@@ -151,7 +161,7 @@ def fmpy_master_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray])
     outputs = outputs_of(fmu)
     by_kind = {kind: [variables[n].valueReference for n, k in outputs if k == kind] for _, kind in outputs}
     input_refs = [variables[name].valueReference for name in inputs]
-    columns = np.column_stack([np.asarray(v, dtype=np.float64) for v in inputs.values()])
+    columns = input_columns(inputs, times.size)
     unzipped = extract(str(fmu))
     slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName="slave")
@@ -166,11 +176,13 @@ def fmpy_master_run(fmu: Path, times: np.ndarray, inputs: dict[str, np.ndarray])
         slave.instantiate()
         slave.setupExperiment(startTime=float(times[0]))
         slave.enterInitializationMode()
-        slave.setReal(input_refs, columns[0].tolist())
+        if input_refs:
+            slave.setReal(input_refs, columns[0].tolist())
         slave.exitInitializationMode()
         read()
         for k in range(times.size - 1):
-            slave.setReal(input_refs, columns[k].tolist())
+            if input_refs:
+                slave.setReal(input_refs, columns[k].tolist())
             slave.doStep(currentCommunicationPoint=float(times[k]),
                          communicationStepSize=float(times[k + 1] - times[k]))
             read()

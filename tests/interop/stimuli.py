@@ -49,6 +49,17 @@ def structure_exercised(run: dict[str, np.ndarray], start: dict[str, float]) -> 
     return [] if peak > 1e-3 else [f"x[1] peaks at {peak:.3g} m, not above 1 mm"]
 
 
+def ground_motion_inputs(times: np.ndarray) -> dict[str, np.ndarray]:
+    """The ground-motion FMU has no inputs: it plays its record (the built-in El Centro)."""
+    return {}
+
+
+def ground_motion_exercised(run: dict[str, np.ndarray], start: dict[str, float]) -> list[str]:
+    """The record's strong motion is played: |a_g| above 2 m/s^2 (its PGA is 3.07 m/s^2)."""
+    peak = np.max(np.abs(run["a_g"]))
+    return [] if peak > 2.0 else [f"a_g peaks at {peak:.3g} m/s^2, not above 2 m/s^2"]
+
+
 def damper_inputs(times: np.ndarray) -> dict[str, np.ndarray]:
     """Damper input: u (m) a displacement command of 3 mm at the first natural frequency
     (3.6 Hz, the structure's floor-1 response under El Centro) plus 0.5 mm at 16 Hz, so that

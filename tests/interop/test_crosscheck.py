@@ -53,15 +53,24 @@ def reference_outputs(folder) -> dict[str, np.ndarray]:
 
 
 def replay(folder, scale: float = 1.0) -> np.ndarray:
-    """fmpy on the folder's FMU with its `_in.csv` (times `scale`d inputs), per `_ref.opt`."""
+    """fmpy on the folder's FMU with its `_in.csv` (times `scale`d inputs), per `_ref.opt`. An
+    FMU without inputs gets its first Real parameter with a non-zero start value `scale`d
+    instead."""
     model = folder.name
     opt = options(folder)
     signal = read_csv(folder / f"{model}_in.csv")
     for name in signal.dtype.names[1:]:
         signal[name] *= scale
+    start_values = {}
+    if len(signal.dtype.names) == 1 and scale != 1.0:
+        md = read_model_description(str(folder / f"{model}.fmu"))
+        first = next(v for v in md.modelVariables
+                     if v.causality == "parameter" and v.type == "Real" and float(v.start) != 0.0)
+        start_values[first.name] = float(first.start) * scale
     reference = read_csv(folder / f"{model}_ref.csv")
     return simulate_fmu(str(folder / f"{model}.fmu"), start_time=opt["StartTime"], stop_time=opt["StopTime"],
-                        output_interval=opt["StepSize"], input=signal, output=list(reference.dtype.names[1:]))
+                        output_interval=opt["StepSize"], input=signal, start_values=start_values,
+                        output=list(reference.dtype.names[1:]))
 
 
 def test_layout_and_files(artefacts):
@@ -116,4 +125,4 @@ def test_fmpy_replays_the_inputs_to_the_reference(artefacts, model):
 
     other = replay(folder, scale=1.01)
     diffs = relative_differences({n: other[n][at] for n in names}, reference, names)
-    assert max(diffs.values()) > 1e3 * opt["RelTol"], f"{model}: inputs 1 % off still match: {diffs}"
+    assert max(diffs.values()) > 1e3 * opt["RelTol"], f"{model}: inputs (or, without inputs, a parameter) 1 % off still match: {diffs}"

@@ -13,6 +13,7 @@ before it) differs from the first step on; the second test measures that, which 
 comparison can fail.
 """
 
+import multiprocessing
 import time
 
 import numpy as np
@@ -24,14 +25,23 @@ from whole_container import build
 STEP = 2.0**-12
 
 
-def _simulate(container, stop_time: float, recorded):
-    """fmpy.simulate_fmu of the container at 2^-12 s: time and the recorded signals, wall time (s)."""
+def _simulate_here(container, stop_time: float, recorded):
     names = {column: f"{unit}.{var}" for column, (unit, var) in recorded.items()}
     start = time.perf_counter()
     result = simulate_fmu(str(container), start_time=0.0, stop_time=stop_time, step_size=STEP,
                           output_interval=STEP, output=list(names.values()))
     wall = time.perf_counter() - start
     return {"t_s": result["time"]} | {c: result[n] for c, n in names.items()}, wall
+
+
+def _simulate(container, stop_time: float, recorded):
+    """fmpy.simulate_fmu of the container at 2^-12 s: time and the recorded signals, wall time (s).
+
+    In a fresh process, as a user runs it: in the pytest process, which has loaded the same FMU
+    binaries in earlier tests (test_validation), the container's fmi2Instantiate crashed with a
+    segmentation fault (seen 2026-12-15; under investigation, see the session note)."""
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        return pool.apply(_simulate_here, (container, stop_time, recorded))
 
 
 def test_the_whole_vrths_as_one_fmu_in_fmpy_equals_srths(whole_vrths, tmp_path):
