@@ -1,51 +1,9 @@
-//! Builds the C side of the FMU importer (`srths::importer`):
-//! - `csrc/logger.c`, the variadic `fmi2CallbackLogger` shim, linked into the crate;
-//! - `csrc/test_fmu/integrator.c`, a hand-written FMI 2.0 CS binary used only by the importer's
-//!   tests, as two shared objects in OUT_DIR: a complete one and one without `fmi2DoStep`
-//!   (their folder is passed to the tests as `SRTHS_IMPORTER_TEST_BINARIES`).
-
-use std::path::{Path, PathBuf};
-use std::process::Command;
+//! Passes the folder of the importer's C test FMU binaries (compiled by the build script of
+//! `srths-fmi-import`, see `fmi-import/build.rs`) to the master's tests and benchmarks as
+//! `SRTHS_IMPORTER_TEST_BINARIES`.
 
 fn main() {
-    println!("cargo:rerun-if-changed=csrc/logger.c");
-    println!("cargo:rerun-if-changed=csrc/test_fmu/integrator.c");
-    cc::Build::new()
-        .file("csrc/logger.c")
-        .warnings(true)
-        .extra_warnings(true)
-        .compile("srths_fmi2_logger");
-
-    let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
-    let source = Path::new("csrc/test_fmu/integrator.c");
-    build_shared_object(source, &out_dir.join("integrator.so"), &[]);
-    build_shared_object(
-        source,
-        &out_dir.join("integrator_without_do_step.so"),
-        &["-DOMIT_DO_STEP"],
-    );
-    println!(
-        "cargo:rustc-env=SRTHS_IMPORTER_TEST_BINARIES={}",
-        out_dir.display()
-    );
-}
-
-/// Compiles one C file into a shared object with the compiler the `cc` crate selects.
-fn build_shared_object(source: &Path, output: &Path, defines: &[&str]) {
-    let compiler = cc::Build::new().get_compiler();
-    let mut command: Command = compiler.to_command();
-    command
-        .args(["-shared", "-fPIC", "-O2", "-fvisibility=hidden", "-Wall"])
-        .args(defines)
-        .arg("-o")
-        .arg(output)
-        .arg(source);
-    let status = command
-        .status()
-        .unwrap_or_else(|e| panic!("cannot run the C compiler for {}: {e}", source.display()));
-    assert!(
-        status.success(),
-        "the C compiler failed on {} ({status})",
-        source.display()
-    );
+    let folder = std::env::var("DEP_SRTHS_FMI_IMPORT_TEST_BINARIES")
+        .expect("srths-fmi-import's build script sets test_binaries (links = srths_fmi_import)");
+    println!("cargo:rustc-env=SRTHS_IMPORTER_TEST_BINARIES={folder}");
 }

@@ -91,7 +91,7 @@ fn call_floor() -> (f64, f64) {
     let fmu = Fmu::open(common::integrator_fmu(folder.path())).unwrap();
     let (u, x) = (fmu.real_ref("u").unwrap(), fmu.real_ref("x").unwrap());
     let mut units: Vec<_> = (0..3)
-        .map(|i| fmu.instantiate(&format!("floor{i}"), false).unwrap())
+        .map(|i| common::initialized(&fmu, &format!("floor{i}")))
         .collect();
     let h = 1.0 / 4096.0;
     let mut out = [0.0];

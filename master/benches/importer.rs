@@ -25,7 +25,7 @@ fn importer_floor() -> f64 {
     let path = common::integrator_fmu(folder.path());
     let fmu = Fmu::open(&path).unwrap();
     let refs = ["k", "u", "x"].map(|name| fmu.real_ref(name).unwrap());
-    let mut instance = fmu.instantiate("floor", false).unwrap();
+    let mut instance = common::initialized(&fmu, "floor");
     let mut values = [0.0; 3];
     common::best_per_call(STEPS, |n| {
         instance.set_real(&refs[..2], &[1.0, input(n)]).unwrap();

@@ -9,8 +9,8 @@ pub mod coupling;
 pub mod excitation;
 pub mod fmu_backend;
 pub mod hybrid;
-#[deny(missing_docs)]
-pub mod importer;
+/// The FMI 2.0 CS importer (crate `srths-fmi-import`).
+pub use srths_fmi_import as importer;
 pub mod plots;
 pub mod qoi;
 pub mod realtime;

@@ -52,3 +52,13 @@ pub fn integrator_fmu(folder: &Path) -> PathBuf {
     zip.finish().unwrap();
     path
 }
+
+/// An instance of `fmu` set up and initialized (fmi2DoStep is allowed only after
+/// fmi2ExitInitializationMode: the importer refuses it before).
+pub fn initialized(fmu: &srths::importer::Fmu, name: &str) -> srths::importer::Instance {
+    let mut instance = fmu.instantiate(name, false).unwrap();
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    instance
+}

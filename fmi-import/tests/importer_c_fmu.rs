@@ -1,4 +1,4 @@
-//! The importer against a hand-written C FMU (master/csrc/test_fmu/integrator.c, compiled by
+//! The importer against a hand-written C FMU (fmi-import/csrc/test_fmu/integrator.c, compiled by
 //! build.rs): life cycle, every value type, status policy, logging, FMU states, and the errors
 //! for a missing symbol, a missing binary, a wrong GUID and broken archives.
 
@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 
-use srths::importer::{Fmu, ImportError, Instance, StatusKind};
+use srths_fmi_import::{Call, Fmu, ImportError, Instance, InstanceState, StatusKind};
 
 const GUID: &str = "{8c4e810f-3df3-4a00-8276-176fa3c9f000}";
 
@@ -159,6 +159,9 @@ fn runs_the_life_cycle_and_matches_the_same_arithmetic_in_rust() {
 
     instance.terminate().unwrap();
     instance.reset().unwrap();
+    assert_eq!(instance.state(), InstanceState::Instantiated);
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
     instance.get_real(&[x], &mut values[..1]).unwrap();
     assert_eq!(values[0], 0.0, "fmi2Reset restores the initial state");
 }
@@ -185,7 +188,23 @@ fn a_failing_call_names_instance_function_status_and_the_fmu_message() {
             && !error.contains("step size"),
         "only the messages of this call: {error}"
     );
-    // The instance still works after fmi2Error (this FMU's errors are recoverable).
+    // After fmi2Error the standard allows no further step, only fmi2Reset (or restoring a
+    // state): the importer refuses the step, and the instance works again after a reset.
+    let error = instance.do_step(0.5, 0.25).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            ImportError::CallOrder {
+                state: InstanceState::Error,
+                ..
+            }
+        ),
+        "{error}"
+    );
+    instance.reset().unwrap();
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
     instance.do_step(0.5, 0.25).unwrap();
 }
 
@@ -206,7 +225,7 @@ fn a_warning_is_logged_and_passed_as_ok() {
         fmu_messages
             .iter()
             .any(|(level, target, message)| *level == log::Level::Warn
-                && target == srths::importer::LOG_TARGET
+                && target == srths_fmi_import::LOG_TARGET
                 && message.starts_with("[loud] fmi2Warning logStatusWarning:")),
         "{fmu_messages:?}"
     );
@@ -404,15 +423,8 @@ fn optional_functions_are_called_and_their_statuses_reported() {
     let fmu = Fmu::open(&path).unwrap();
     let u = fmu.real_ref("u").unwrap();
     let mut instance = initialized(&fmu, "optional");
-    // This FMU refuses input derivatives and has no fmi2DoStepStatus: both are errors that say so.
-    let text = instance
-        .set_real_input_derivatives(&[u], &[1], &[0.0])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        text.starts_with("instance \"optional\": fmi2SetRealInputDerivatives returned fmi2Error"),
-        "{text}"
-    );
+    // This FMU has no fmi2DoStepStatus and refuses input derivatives (below): both are errors
+    // that say so.
     let text = instance
         .get_status(StatusKind::DoStepStatus)
         .unwrap_err()
@@ -433,4 +445,288 @@ fn optional_functions_are_called_and_their_statuses_reported() {
             .unwrap(),
         0.5
     );
+    let text = instance
+        .set_real_input_derivatives(&[u], &[1], &[0.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        text.starts_with("instance \"optional\": fmi2SetRealInputDerivatives returned fmi2Error"),
+        "{text}"
+    );
+}
+
+/// Asserts that `result` is the importer's refusal of `call` in `state`, with the message that
+/// names both.
+#[track_caller]
+fn assert_refused<T: std::fmt::Debug>(
+    result: Result<T, ImportError>,
+    call: Call,
+    state: InstanceState,
+) {
+    let error = result.unwrap_err();
+    let text = error.to_string();
+    assert!(
+        matches!(error, ImportError::CallOrder { call: c, state: s, .. } if c == call && s == state),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("{} is not allowed in state {state}", call.name()))
+            && text.ends_with("the FMU was not called"),
+        "{text}"
+    );
+}
+
+/// The steps the FMU has made (its `steps` output; the state must allow fmi2GetInteger).
+fn steps_made(fmu: &Fmu, instance: &mut Instance) -> i32 {
+    let mut steps = [-1];
+    instance
+        .get_integer(&[fmu.integer_ref("steps").unwrap()], &mut steps)
+        .unwrap();
+    steps[0]
+}
+
+#[test]
+fn a_step_before_initialization_is_refused_without_calling_the_fmu() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let mut instance = fmu.instantiate("early", false).unwrap();
+    assert_refused(
+        instance.do_step(0.0, 0.25),
+        Call::DoStep,
+        InstanceState::Instantiated,
+    );
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    assert_refused(
+        instance.do_step(0.0, 0.25),
+        Call::DoStep,
+        InstanceState::InitializationMode,
+    );
+    let error = instance.do_step(0.0, 0.25).unwrap_err().to_string();
+    assert_eq!(
+        error,
+        "instance \"early\": fmi2DoStep is not allowed in state initializationMode (FMI 2.0 CS \
+         allows it in: stepComplete); the FMU was not called"
+    );
+    assert_eq!(steps_made(&fmu, &mut instance), 0, "the FMU never stepped");
+    instance.exit_initialization_mode().unwrap();
+    instance.do_step(0.0, 0.25).unwrap();
+    assert_eq!(steps_made(&fmu, &mut instance), 1);
+}
+
+#[test]
+fn reading_before_initialization_is_refused() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let x = fmu.real_ref("x").unwrap();
+    let mut instance = fmu.instantiate("eager", false).unwrap();
+    assert_refused(
+        instance.get_real(&[x], &mut [0.0]),
+        Call::GetReal,
+        InstanceState::Instantiated,
+    );
+    assert_refused(
+        instance.get_string(&[60]),
+        Call::GetString,
+        InstanceState::Instantiated,
+    );
+    assert_refused(
+        instance.get_boolean_status(StatusKind::Terminated),
+        Call::GetBooleanStatus,
+        InstanceState::Instantiated,
+    );
+}
+
+#[test]
+fn initialization_calls_out_of_order_are_refused() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let mut instance = fmu.instantiate("shuffled", false).unwrap();
+    assert_refused(
+        instance.exit_initialization_mode(),
+        Call::ExitInitializationMode,
+        InstanceState::Instantiated,
+    );
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    assert_refused(
+        instance.enter_initialization_mode(),
+        Call::EnterInitializationMode,
+        InstanceState::InitializationMode,
+    );
+    assert_refused(
+        instance.setup_experiment(0.0, None),
+        Call::SetupExperiment,
+        InstanceState::InitializationMode,
+    );
+    instance.exit_initialization_mode().unwrap();
+    assert_eq!(instance.state(), InstanceState::StepComplete);
+    assert_refused(
+        instance.setup_experiment(0.0, None),
+        Call::SetupExperiment,
+        InstanceState::StepComplete,
+    );
+    assert_refused(
+        instance.exit_initialization_mode(),
+        Call::ExitInitializationMode,
+        InstanceState::StepComplete,
+    );
+}
+
+#[test]
+fn calls_after_terminate_are_refused_until_reset() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let u = fmu.real_ref("u").unwrap();
+    let mut instance = initialized(&fmu, "finished");
+    instance.do_step(0.0, 0.25).unwrap();
+    instance.terminate().unwrap();
+    assert_eq!(instance.state(), InstanceState::Terminated);
+    assert_refused(
+        instance.do_step(0.25, 0.25),
+        Call::DoStep,
+        InstanceState::Terminated,
+    );
+    assert_refused(
+        instance.set_real(&[u], &[1.0]),
+        Call::SetReal,
+        InstanceState::Terminated,
+    );
+    assert_refused(
+        instance.terminate(),
+        Call::Terminate,
+        InstanceState::Terminated,
+    );
+    // Results stay readable after fmi2Terminate.
+    assert_eq!(
+        steps_made(&fmu, &mut instance),
+        1,
+        "the refused step never ran"
+    );
+    instance.reset().unwrap();
+    instance.set_real(&[u], &[1.0]).unwrap();
+}
+
+#[test]
+fn calls_after_an_error_are_refused_but_reset_and_restore_are_allowed() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let [u, x] = ["u", "x"].map(|name| fmu.real_ref(name).unwrap());
+    let mut instance = initialized(&fmu, "broken");
+    instance.set_real(&[u], &[1.0]).unwrap();
+    instance.do_step(0.0, 0.5).unwrap();
+    let saved = instance.get_fmu_state().unwrap();
+    // h = 0: the FMU returns fmi2Error.
+    assert!(matches!(
+        instance.do_step(0.5, 0.0),
+        Err(ImportError::Call { .. })
+    ));
+    assert_eq!(instance.state(), InstanceState::Error);
+    assert_refused(
+        instance.do_step(0.5, 0.5),
+        Call::DoStep,
+        InstanceState::Error,
+    );
+    assert_refused(
+        instance.set_real(&[u], &[2.0]),
+        Call::SetReal,
+        InstanceState::Error,
+    );
+    assert_refused(instance.terminate(), Call::Terminate, InstanceState::Error);
+    // Restoring a state saved before the error goes back to the state it was saved in.
+    instance.set_fmu_state(&saved).unwrap();
+    assert_eq!(instance.state(), InstanceState::StepComplete);
+    instance.do_step(0.5, 0.5).unwrap();
+    let mut value = [0.0];
+    instance.get_real(&[x], &mut value).unwrap();
+    assert_eq!(value, [1.0]);
+}
+
+/// Set by [`the_call_trace_lists_every_call_in_order`] for its child process.
+const TRACE_CHILD: &str = "SRTHS_TRACE_TEST_CHILD";
+
+/// A short life cycle, traced when run as the child of the trace test (a no-op otherwise).
+#[test]
+fn call_trace_child() {
+    if std::env::var_os(TRACE_CHILD).is_none() {
+        return;
+    }
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    let [u, x] = ["u", "x"].map(|name| fmu.real_ref(name).unwrap());
+    let mut instance = initialized(&fmu, "traced");
+    instance.set_real(&[u], &[2.0]).unwrap();
+    instance.do_step(0.0, 0.25).unwrap();
+    let mut value = [0.0];
+    instance.get_real(&[x], &mut value).unwrap();
+    let _ = instance.do_step(0.25, 0.0);
+    let _ = instance.do_step(0.25, 0.25);
+}
+
+#[test]
+fn the_call_trace_lists_every_call_in_order() {
+    let run = |trace: Option<&str>| {
+        let mut command = std::process::Command::new(std::env::current_exe().unwrap());
+        command
+            .args([
+                "--exact",
+                "call_trace_child",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env(TRACE_CHILD, "1")
+            .env_remove(srths_fmi_import::TRACE_VAR);
+        if let Some(value) = trace {
+            command.env(srths_fmi_import::TRACE_VAR, value);
+        }
+        let output = command.output().unwrap();
+        assert!(output.status.success(), "{output:?}");
+        String::from_utf8(output.stderr)
+            .unwrap()
+            .lines()
+            .filter_map(|line| line.strip_prefix("srths fmi trace: "))
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
+    let lines = run(Some("1"));
+    let guid = GUID;
+    let expected_start = [
+        format!(
+            "instance \"traced\": fmi2Instantiate(instanceName = \"traced\", fmuType = \
+             fmi2CoSimulation, fmuGUID = \"{guid}\", fmuResourceLocation = "
+        ),
+        "instance \"traced\": fmi2SetupExperiment(tolerance = None, startTime = 0.0, stopTime = \
+         None) -> fmi2OK, state instantiated"
+            .to_owned(),
+        "instance \"traced\": fmi2EnterInitializationMode() -> fmi2OK, state initializationMode"
+            .to_owned(),
+        "instance \"traced\": fmi2ExitInitializationMode() -> fmi2OK, state stepComplete"
+            .to_owned(),
+        "instance \"traced\": fmi2SetReal(vr = [20], nvr = 1, value = [2.0]) -> fmi2OK, state \
+         stepComplete"
+            .to_owned(),
+        "instance \"traced\": fmi2DoStep(currentCommunicationPoint = 0.0, \
+         communicationStepSize = 0.25, noSetFMUStatePriorToCurrentPoint = true) -> fmi2OK, \
+         state stepComplete"
+            .to_owned(),
+        "instance \"traced\": fmi2GetReal(vr = [30], nvr = 1, value = [0.5]) -> fmi2OK, state \
+         stepComplete"
+            .to_owned(),
+        "instance \"traced\": fmi2DoStep(currentCommunicationPoint = 0.25, \
+         communicationStepSize = 0.0, noSetFMUStatePriorToCurrentPoint = true) -> fmi2Error, \
+         state error"
+            .to_owned(),
+        "instance \"traced\": fmi2FreeInstance() -> fmi2OK, state error".to_owned(),
+    ];
+    assert_eq!(lines.len(), expected_start.len(), "{lines:#?}");
+    assert!(lines[0].starts_with(&expected_start[0]), "{lines:#?}");
+    assert!(lines[0].ends_with("loggingOn = false) -> fmi2OK, state instantiated"));
+    assert_eq!(
+        lines[1..],
+        expected_start[1..],
+        "the refused step is no FMI call"
+    );
+    // Off by default, and only `1` turns it on.
+    assert_eq!(run(None), Vec::<String>::new());
+    assert_eq!(run(Some("0")), Vec::<String>::new());
 }

@@ -125,7 +125,7 @@ extern "C" fn log_sink(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::importer::ffi;
+    use crate::ffi;
     use std::ffi::CString;
 
     #[test]

@@ -1,4 +1,4 @@
-//! The generic FMI 2.0 Co-Simulation FMU importer of the srths master.
+//! A generic FMI 2.0 Co-Simulation FMU importer (the srths master uses it as `srths::importer`).
 //!
 //! Works for any FMI 2.0 CS FMU with a binary for the running platform: [`Fmu::open`] unpacks the
 //! archive into a temporary folder, checks `modelDescription.xml` ([`ModelDescription`]) and loads
@@ -13,6 +13,8 @@
 //! chooses the backend, e.g. env_logger); the last messages of each instance also end up in the
 //! errors of failing calls. Status policy: see [`instance`].
 
+#![deny(missing_docs)]
+
 mod archive;
 mod elf;
 mod error;
@@ -22,8 +24,10 @@ pub mod instance;
 mod library;
 mod logger;
 mod model_description;
+mod state;
+mod trace;
 
-pub(crate) use archive::unpack;
+pub use archive::unpack;
 pub use archive::{ArchiveLimits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_UNPACKED_BYTES};
 pub use error::{ImportError, LoggedMessages, Status};
 pub use fmu::{Fmu, UnpackedFmu};
@@ -34,3 +38,5 @@ pub use model_description::{
     ModelStructure, NamingConvention, Unit, Unknown, ValueReference, Variability, Variable,
     VariableType,
 };
+pub use state::{Call, InstanceState};
+pub use trace::{TRACE_TARGET, TRACE_VAR};

@@ -705,15 +705,15 @@ fn the_committed_model_descriptions_parse_with_their_ranges() {
     let descriptions = [
         (
             "srths_structure",
-            include_str!("../../../modelDescription/srths_structure/modelDescription.xml"),
+            include_str!("../../modelDescription/srths_structure/modelDescription.xml"),
         ),
         (
             "srths_damper",
-            include_str!("../../../modelDescription/srths_damper/modelDescription.xml"),
+            include_str!("../../modelDescription/srths_damper/modelDescription.xml"),
         ),
         (
             "srths_controller",
-            include_str!("../../../modelDescription/srths_controller/modelDescription.xml"),
+            include_str!("../../modelDescription/srths_controller/modelDescription.xml"),
         ),
     ];
     let mut parsed = HashMap::new();

@@ -215,6 +215,22 @@ pub enum ImportError {
         /// What is wrong.
         message: String,
     },
+    /// A call the FMI 2.0 CS state machine forbids in the instance's state (e.g. fmi2DoStep
+    /// before fmi2ExitInitializationMode): refused without calling the FMU.
+    #[error(
+        "instance \"{instance}\": {function} is not allowed in state {state} (FMI 2.0 CS allows \
+         it in: {allowed}); the FMU was not called",
+        function = call.name(),
+        allowed = call.allowed_states()
+    )]
+    CallOrder {
+        /// The instance name.
+        instance: String,
+        /// The FMI function that was not called.
+        call: crate::state::Call,
+        /// The state the instance is in.
+        state: crate::state::InstanceState,
+    },
     /// A call after an earlier one returned fmi2Fatal: refused without calling the FMU.
     #[error(
         "instance \"{instance}\": cannot call {function}: an earlier call returned fmi2Fatal, the \

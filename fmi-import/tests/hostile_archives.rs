@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use srths::importer::{ArchiveLimits, Fmu, UnpackedFmu};
+use srths_fmi_import::{ArchiveLimits, Fmu, UnpackedFmu};
 
 /// The environment variable that makes the test binary a child running one case.
 const CASE_VAR: &str = "SRTHS_HOSTILE_CASE";

@@ -7,6 +7,10 @@
 //! `fmi2Fatal` the instance refuses every further call and is not freed (the standard forbids
 //! calling the FMU again), so its memory is leaked on purpose.
 //!
+//! Call order: the instance tracks its FMI 2.0 CS state ([`InstanceState`]) and refuses a call
+//! the standard forbids in it ([`Call`] holds the table) with [`ImportError::CallOrder`], without
+//! calling the FMU. Call trace: see [`crate::TRACE_VAR`].
+//!
 //! The value accessors and `do_step` do not allocate on success: they check slice lengths and
 //! call the FMU directly; only error reports allocate.
 
@@ -21,6 +25,8 @@ use super::fmu::Shared;
 use super::library::{Functions, c_text};
 use super::logger::InstanceEnv;
 use super::model_description::{ModelDescription, ValueReference};
+use super::state::{Call, InstanceState};
+use super::trace::Trace;
 
 /// Booleans are converted between `bool` and `fmi2Boolean` through a stack buffer of this many
 /// values; longer slices are passed in several calls (each value is independent in FMI).
@@ -34,6 +40,9 @@ static NEXT_INSTANCE_ID: AtomicU64 = AtomicU64::new(1);
 pub struct FmuState {
     pointer: ffi::Fmi2FmuState,
     owner: u64,
+    /// The instance state restoring it leads to: the one it was saved in (`StepComplete` for a
+    /// deserialized state, whose origin is unknown: serialized states restart simulations).
+    phase: InstanceState,
 }
 
 // SAFETY: an FmuState is an opaque token only dereferenced by its owner instance, which checks
@@ -66,7 +75,8 @@ pub struct Instance {
     callbacks: ManuallyDrop<Box<ffi::Fmi2CallbackFunctions>>,
     name: String,
     id: u64,
-    fatal: bool,
+    state: InstanceState,
+    trace: Trace,
     live_states: Vec<ffi::Fmi2FmuState>,
 }
 
@@ -83,7 +93,7 @@ impl Instance {
         let fmu = shared.label().to_owned();
         let argument = |what: &str| ImportError::Argument {
             instance: instance_name.to_owned(),
-            function: "fmi2Instantiate",
+            function: Call::Instantiate.name(),
             message: format!("{what} contains a NUL byte"),
         };
         let c_name = CString::new(instance_name).map_err(|_| argument("the instance name"))?;
@@ -113,6 +123,21 @@ impl Instance {
                 fmi2_boolean(logging_on),
             )
         };
+        let trace = Trace::from_environment();
+        if trace != Trace::Off {
+            let arguments = format!(
+                "instanceName = {instance_name:?}, fmuType = fmi2CoSimulation, fmuGUID = {:?}, \
+                 fmuResourceLocation = {:?}, visible = false, loggingOn = {logging_on}",
+                shared.model_description().guid,
+                shared.resource_location()
+            );
+            let (status, state) = if component.is_null() {
+                (Status::Error, InstanceState::Fatal)
+            } else {
+                (Status::Ok, InstanceState::Instantiated)
+            };
+            trace.emit(instance_name, Call::Instantiate, &arguments, status, state);
+        }
         if component.is_null() {
             return Err(ImportError::Instantiate {
                 fmu,
@@ -127,7 +152,8 @@ impl Instance {
             callbacks: ManuallyDrop::new(callbacks),
             name: instance_name.to_owned(),
             id: NEXT_INSTANCE_ID.fetch_add(1, Ordering::Relaxed),
-            fatal: false,
+            state: InstanceState::Instantiated,
+            trace,
             live_states: Vec::new(),
         })
     }
@@ -146,25 +172,77 @@ impl Instance {
         &self.shared.library.functions
     }
 
-    /// Refuses calls after fmi2Fatal; returns the log mark to check the call against.
-    #[inline]
-    fn begin(&self, function: &'static str) -> Result<u64, ImportError> {
-        if self.fatal {
-            return Err(ImportError::AfterFatal {
-                instance: self.name.clone(),
-                function,
-            });
-        }
-        Ok(self.env.mark())
+    /// The instance's FMI 2.0 CS state as the importer tracks it.
+    pub fn state(&self) -> InstanceState {
+        self.state
     }
 
-    /// Applies the status policy (module documentation) to a returned status.
+    /// Refuses a call its state forbids (and every call after fmi2Fatal); returns the log mark
+    /// to check the call against.
     #[inline(always)]
-    fn finish(&mut self, function: &'static str, raw: c_int, mark: u64) -> Result<(), ImportError> {
+    fn begin(&self, call: Call) -> Result<u64, ImportError> {
+        if call.allowed_in(self.state) {
+            Ok(self.env.mark())
+        } else {
+            Err(self.refuse(call))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse(&self, call: Call) -> ImportError {
+        let instance = self.name.clone();
+        if self.state == InstanceState::Fatal {
+            ImportError::AfterFatal {
+                instance,
+                function: call.name(),
+            }
+        } else {
+            ImportError::CallOrder {
+                instance,
+                call,
+                state: self.state,
+            }
+        }
+    }
+
+    /// Moves to the state the call leads to, traces it (`arguments` is only called when the
+    /// trace is on) and applies the status policy (module documentation).
+    #[inline(always)]
+    fn finish(
+        &mut self,
+        call: Call,
+        raw: c_int,
+        mark: u64,
+        arguments: impl FnOnce() -> String,
+    ) -> Result<(), ImportError> {
+        self.finish_into(call, raw, mark, arguments, None)
+    }
+
+    /// [`Self::finish`], with the state to take on success given by the caller (`restored`,
+    /// fmi2SetFMUstate) instead of the table.
+    #[inline(always)]
+    fn finish_into(
+        &mut self,
+        call: Call,
+        raw: c_int,
+        mark: u64,
+        arguments: impl FnOnce() -> String,
+        restored: Option<InstanceState>,
+    ) -> Result<(), ImportError> {
+        let status = Status::from_raw(raw);
+        self.state = match (status, restored) {
+            (Status::Ok | Status::Warning, Some(state)) => state,
+            _ => call.next(self.state, status),
+        };
+        if self.trace != Trace::Off {
+            self.trace
+                .emit(&self.name, call, &arguments(), status, self.state);
+        }
         if raw == ffi::FMI2_OK {
             Ok(())
         } else {
-            self.finish_not_ok(function, raw, mark)
+            self.finish_not_ok(call.name(), status, mark)
         }
     }
 
@@ -173,10 +251,10 @@ impl Instance {
     fn finish_not_ok(
         &mut self,
         function: &'static str,
-        raw: c_int,
+        status: Status,
         mark: u64,
     ) -> Result<(), ImportError> {
-        match Status::from_raw(raw) {
+        match status {
             Status::Ok => Ok(()),
             Status::Warning => {
                 log::warn!(
@@ -186,24 +264,19 @@ impl Instance {
                 );
                 Ok(())
             }
-            status => {
-                if status == Status::Fatal {
-                    self.fatal = true;
-                }
-                Err(ImportError::Call {
-                    instance: self.name.clone(),
-                    function,
-                    status,
-                    messages: self.env.messages_since(mark),
-                })
-            }
+            status => Err(ImportError::Call {
+                instance: self.name.clone(),
+                function,
+                status,
+                messages: self.env.messages_since(mark),
+            }),
         }
     }
 
     #[inline(always)]
     fn check_lengths(
         &self,
-        function: &'static str,
+        function: Call,
         references: usize,
         values: usize,
     ) -> Result<(), ImportError> {
@@ -212,7 +285,7 @@ impl Instance {
         } else {
             Err(ImportError::Argument {
                 instance: self.name.clone(),
-                function,
+                function: function.name(),
                 message: format!("{references} value references but {values} values"),
             })
         }
@@ -220,14 +293,14 @@ impl Instance {
 
     /// fmi2SetDebugLogging: switches the FMU's logging on or off for `categories` (all if empty).
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetDebugLogging";
+        const FUNCTION: Call = Call::SetDebugLogging;
         let owned = categories
             .iter()
             .map(|c| CString::new(*c))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|_| ImportError::Argument {
                 instance: self.name.clone(),
-                function: FUNCTION,
+                function: FUNCTION.name(),
                 message: "a category contains a NUL byte".to_owned(),
             })?;
         let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
@@ -241,7 +314,9 @@ impl Instance {
                 pointers.as_ptr(),
             )
         };
-        self.finish(FUNCTION, raw, mark)
+        self.finish(FUNCTION, raw, mark, || {
+            format!("loggingOn = {on}, categories = {categories:?}")
+        })
     }
 
     /// fmi2SetupExperiment without tolerance: `start` and optional `stop` in s.
@@ -256,7 +331,7 @@ impl Instance {
         start: f64,
         stop: Option<f64>,
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetupExperiment";
+        const FUNCTION: Call = Call::SetupExperiment;
         let mark = self.begin(FUNCTION)?;
         // SAFETY: component is live.
         let raw = unsafe {
@@ -269,49 +344,51 @@ impl Instance {
                 stop.unwrap_or(0.0),
             )
         };
-        self.finish(FUNCTION, raw, mark)
+        self.finish(FUNCTION, raw, mark, || {
+            format!("tolerance = {tolerance:?}, startTime = {start:?}, stopTime = {stop:?}")
+        })
     }
 
     fn component_call(
         &mut self,
-        function: &'static str,
+        function: Call,
         pick: fn(&Functions) -> ffi::ComponentOnly,
     ) -> Result<(), ImportError> {
         let mark = self.begin(function)?;
         let f = pick(self.functions());
         // SAFETY: component is live; f takes only the component.
         let raw = unsafe { f(self.component) };
-        self.finish(function, raw, mark)
+        self.finish(function, raw, mark, String::new)
     }
 
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> Result<(), ImportError> {
-        self.component_call("fmi2EnterInitializationMode", |f| {
+        self.component_call(Call::EnterInitializationMode, |f| {
             f.enter_initialization_mode
         })
     }
 
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> Result<(), ImportError> {
-        self.component_call("fmi2ExitInitializationMode", |f| f.exit_initialization_mode)
+        self.component_call(Call::ExitInitializationMode, |f| f.exit_initialization_mode)
     }
 
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> Result<(), ImportError> {
-        self.component_call("fmi2Terminate", |f| f.terminate)
+        self.component_call(Call::Terminate, |f| f.terminate)
     }
 
     /// fmi2Reset: back to the state right after instantiation.
     pub fn reset(&mut self) -> Result<(), ImportError> {
-        self.component_call("fmi2Reset", |f| f.reset)
+        self.component_call(Call::Reset, |f| f.reset)
     }
 
     /// One array call `f(component, references, n, values)` with the length check and the
     /// status policy; no allocation on success.
     #[inline]
-    fn transfer<P>(
+    fn transfer<P: Values>(
         &mut self,
-        function: &'static str,
+        function: Call,
         f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
         references: &[ValueReference],
         values_len: usize,
@@ -329,7 +406,13 @@ impl Instance {
                 values,
             )
         };
-        self.finish(function, raw, mark)
+        self.finish(function, raw, mark, || {
+            format!(
+                "vr = {references:?}, nvr = {}, value = {}",
+                references.len(),
+                values.show(values_len)
+            )
+        })
     }
 
     /// fmi2SetReal; values in the variables' units. Does not allocate on success.
@@ -340,7 +423,7 @@ impl Instance {
         values: &[f64],
     ) -> Result<(), ImportError> {
         let f = self.functions().set_real;
-        self.transfer("fmi2SetReal", f, references, values.len(), values.as_ptr())
+        self.transfer(Call::SetReal, f, references, values.len(), values.as_ptr())
     }
 
     /// fmi2GetReal into `values`. Does not allocate on success.
@@ -352,7 +435,7 @@ impl Instance {
     ) -> Result<(), ImportError> {
         let f = self.functions().get_real;
         self.transfer(
-            "fmi2GetReal",
+            Call::GetReal,
             f,
             references,
             values.len(),
@@ -368,7 +451,7 @@ impl Instance {
     ) -> Result<(), ImportError> {
         let f = self.functions().set_integer;
         self.transfer(
-            "fmi2SetInteger",
+            Call::SetInteger,
             f,
             references,
             values.len(),
@@ -384,7 +467,7 @@ impl Instance {
     ) -> Result<(), ImportError> {
         let f = self.functions().get_integer;
         self.transfer(
-            "fmi2GetInteger",
+            Call::GetInteger,
             f,
             references,
             values.len(),
@@ -398,7 +481,7 @@ impl Instance {
         references: &[ValueReference],
         values: &[bool],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetBoolean";
+        const FUNCTION: Call = Call::SetBoolean;
         self.check_lengths(FUNCTION, references.len(), values.len())?;
         let f = self.functions().set_boolean;
         let mut buffer = [ffi::FMI2_FALSE; BOOLEAN_CHUNK];
@@ -420,7 +503,7 @@ impl Instance {
         references: &[ValueReference],
         values: &mut [bool],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2GetBoolean";
+        const FUNCTION: Call = Call::GetBoolean;
         self.check_lengths(FUNCTION, references.len(), values.len())?;
         let f = self.functions().get_boolean;
         let mut buffer = [ffi::FMI2_FALSE; BOOLEAN_CHUNK];
@@ -442,14 +525,14 @@ impl Instance {
         references: &[ValueReference],
         values: &[&str],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetString";
+        const FUNCTION: Call = Call::SetString;
         let owned = values
             .iter()
             .map(|v| CString::new(*v))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|_| ImportError::Argument {
                 instance: self.name.clone(),
-                function: FUNCTION,
+                function: FUNCTION.name(),
                 message: "a value contains a NUL byte".to_owned(),
             })?;
         let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
@@ -465,7 +548,7 @@ impl Instance {
         let mut pointers: Vec<ffi::Fmi2String> = vec![std::ptr::null(); references.len()];
         let f = self.functions().get_string;
         self.transfer(
-            "fmi2GetString",
+            Call::GetString,
             f,
             references,
             pointers.len(),
@@ -491,38 +574,46 @@ impl Instance {
         h: f64,
         may_roll_back: bool,
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2DoStep";
+        const FUNCTION: Call = Call::DoStep;
         let mark = self.begin(FUNCTION)?;
         // SAFETY: component is live.
         let raw = unsafe {
             (self.functions().do_step)(self.component, t, h, fmi2_boolean(!may_roll_back))
         };
-        self.finish(FUNCTION, raw, mark)
+        self.finish(FUNCTION, raw, mark, || {
+            format!(
+                "currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}, \
+                 noSetFMUStatePriorToCurrentPoint = {}",
+                !may_roll_back
+            )
+        })
     }
 
     /// fmi2CancelStep (only meaningful for asynchronous stepping).
     pub fn cancel_step(&mut self) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2CancelStep";
+        const FUNCTION: Call = Call::CancelStep;
         let f = self.state_function(|f| f.cancel_step, FUNCTION)?;
         let mark = self.begin(FUNCTION)?;
         // SAFETY: component is live.
         let raw = unsafe { f(self.component) };
-        self.finish(FUNCTION, raw, mark)
+        self.finish(FUNCTION, raw, mark, String::new)
     }
 
     /// One status query `f(component, kind, &mut value)` of an optional function.
-    fn status_query<T>(
+    fn status_query<T: std::fmt::Debug>(
         &mut self,
-        function: &'static str,
+        function: Call,
         f: Option<unsafe extern "C" fn(ffi::Fmi2Component, c_int, *mut T) -> c_int>,
         kind: StatusKind,
         mut value: T,
     ) -> Result<T, ImportError> {
-        let f = self.shared.library.require(f, function)?;
+        let f = self.shared.library.require(f, function.name())?;
         let mark = self.begin(function)?;
         // SAFETY: component is live; value is a valid out pointer of the standard's type.
         let raw = unsafe { f(self.component, kind as c_int, &mut value) };
-        self.finish(function, raw, mark)?;
+        self.finish(function, raw, mark, || {
+            format!("s = {kind:?}, value = {value:?}")
+        })?;
         Ok(value)
     }
 
@@ -530,7 +621,7 @@ impl Instance {
     pub fn get_status(&mut self, kind: StatusKind) -> Result<Status, ImportError> {
         let f = self.functions().get_status;
         Ok(Status::from_raw(self.status_query(
-            "fmi2GetStatus",
+            Call::GetStatus,
             f,
             kind,
             0,
@@ -541,26 +632,26 @@ impl Instance {
     /// fmi2DoStep reached.
     pub fn get_real_status(&mut self, kind: StatusKind) -> Result<f64, ImportError> {
         let f = self.functions().get_real_status;
-        self.status_query("fmi2GetRealStatus", f, kind, f64::NAN)
+        self.status_query(Call::GetRealStatus, f, kind, f64::NAN)
     }
 
     /// fmi2GetIntegerStatus.
     pub fn get_integer_status(&mut self, kind: StatusKind) -> Result<i32, ImportError> {
         let f = self.functions().get_integer_status;
-        self.status_query("fmi2GetIntegerStatus", f, kind, 0)
+        self.status_query(Call::GetIntegerStatus, f, kind, 0)
     }
 
     /// fmi2GetBooleanStatus; `StatusKind::Terminated` tells whether the slave wants to stop.
     pub fn get_boolean_status(&mut self, kind: StatusKind) -> Result<bool, ImportError> {
         let f = self.functions().get_boolean_status;
-        let value = self.status_query("fmi2GetBooleanStatus", f, kind, ffi::FMI2_FALSE)?;
+        let value = self.status_query(Call::GetBooleanStatus, f, kind, ffi::FMI2_FALSE)?;
         Ok(value != ffi::FMI2_FALSE)
     }
 
     /// fmi2GetStringStatus (`StatusKind::PendingStatus`: what an asynchronous step is doing).
     pub fn get_string_status(&mut self, kind: StatusKind) -> Result<String, ImportError> {
         let f = self.functions().get_string_status;
-        let value = self.status_query("fmi2GetStringStatus", f, kind, std::ptr::null())?;
+        let value = self.status_query(Call::GetStringStatus, f, kind, std::ptr::null())?;
         // SAFETY: after fmi2OK, value is null or a valid C string until the next call.
         Ok(unsafe { c_text(value) })
     }
@@ -573,7 +664,7 @@ impl Instance {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2GetDirectionalDerivative";
+        const FUNCTION: Call = Call::GetDirectionalDerivative;
         self.check_lengths(FUNCTION, knowns.len(), seed.len())?;
         self.check_lengths(FUNCTION, unknowns.len(), sensitivity.len())?;
         let f = self.state_function(|f| f.get_directional_derivative, FUNCTION)?;
@@ -590,14 +681,19 @@ impl Instance {
                 sensitivity.as_mut_ptr(),
             )
         };
-        self.finish(FUNCTION, raw, mark)
+        self.finish(FUNCTION, raw, mark, || {
+            format!(
+                "vUnknown_ref = {unknowns:?}, vKnown_ref = {knowns:?}, dvKnown = {seed:?}, \
+                 dvUnknown = {sensitivity:?}"
+            )
+        })
     }
 
     /// One derivative call `f(component, references, n, orders, values)` of an optional
     /// function, with the length checks and the status policy.
-    fn derivative_transfer<P>(
+    fn derivative_transfer<P: Values>(
         &mut self,
-        function: &'static str,
+        function: Call,
         f: Option<
             unsafe extern "C" fn(
                 ffi::Fmi2Component,
@@ -613,7 +709,7 @@ impl Instance {
     ) -> Result<(), ImportError> {
         self.check_lengths(function, references.len(), orders.len())?;
         self.check_lengths(function, references.len(), values_len)?;
-        let f = self.shared.library.require(f, function)?;
+        let f = self.shared.library.require(f, function.name())?;
         let mark = self.begin(function)?;
         // SAFETY: component is live; the three arrays have references.len() elements.
         let raw = unsafe {
@@ -625,7 +721,13 @@ impl Instance {
                 values,
             )
         };
-        self.finish(function, raw, mark)
+        self.finish(function, raw, mark, || {
+            format!(
+                "vr = {references:?}, nvr = {}, order = {orders:?}, value = {}",
+                references.len(),
+                values.show(values_len)
+            )
+        })
     }
 
     /// fmi2SetRealInputDerivatives: the `orders[i]`-th time derivative of input `references[i]`.
@@ -638,7 +740,7 @@ impl Instance {
         let f = self.functions().set_real_input_derivatives;
         let arrays = (references, orders);
         self.derivative_transfer(
-            "fmi2SetRealInputDerivatives",
+            Call::SetRealInputDerivatives,
             f,
             arrays,
             values.len(),
@@ -657,7 +759,7 @@ impl Instance {
         let arrays = (references, orders);
         let len = values.len();
         self.derivative_transfer(
-            "fmi2GetRealOutputDerivatives",
+            Call::GetRealOutputDerivatives,
             f,
             arrays,
             len,
@@ -669,57 +771,61 @@ impl Instance {
     fn state_function<T: Copy>(
         &self,
         pick: fn(&Functions) -> Option<T>,
-        symbol: &'static str,
+        call: Call,
     ) -> Result<T, ImportError> {
-        self.shared.library.require(pick(self.functions()), symbol)
+        self.shared
+            .library
+            .require(pick(self.functions()), call.name())
     }
 
-    fn check_owner(&self, state: &FmuState, function: &'static str) -> Result<(), ImportError> {
+    fn check_owner(&self, state: &FmuState, function: Call) -> Result<(), ImportError> {
         if state.owner == self.id {
             Ok(())
         } else {
             Err(ImportError::Argument {
                 instance: self.name.clone(),
-                function,
+                function: function.name(),
                 message: "the FMU state belongs to another instance".to_owned(),
             })
         }
     }
 
-    fn adopt(&mut self, pointer: ffi::Fmi2FmuState) -> FmuState {
+    fn adopt(&mut self, pointer: ffi::Fmi2FmuState, phase: InstanceState) -> FmuState {
         self.live_states.push(pointer);
         FmuState {
             pointer,
             owner: self.id,
+            phase,
         }
     }
 
     /// fmi2GetFMUstate: saves a copy of the instance's complete state.
     pub fn get_fmu_state(&mut self) -> Result<FmuState, ImportError> {
-        const FUNCTION: &str = "fmi2GetFMUstate";
+        const FUNCTION: Call = Call::GetFmuState;
         let f = self.state_function(|f| f.get_fmu_state, FUNCTION)?;
         let mark = self.begin(FUNCTION)?;
         let mut pointer: ffi::Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: component is live; a null *state asks the FMU for a new state.
         let raw = unsafe { f(self.component, &mut pointer) };
-        self.finish(FUNCTION, raw, mark)?;
-        Ok(self.adopt(pointer))
+        self.finish(FUNCTION, raw, mark, || format!("FMUstate = {pointer:?}"))?;
+        Ok(self.adopt(pointer, self.state))
     }
 
     /// fmi2SetFMUstate: restores a state saved by this instance.
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2SetFMUstate";
+        const FUNCTION: Call = Call::SetFmuState;
         let f = self.state_function(|f| f.set_fmu_state, FUNCTION)?;
         self.check_owner(state, FUNCTION)?;
         let mark = self.begin(FUNCTION)?;
         // SAFETY: component is live; the state is this instance's and not yet freed.
         let raw = unsafe { f(self.component, state.pointer) };
-        self.finish(FUNCTION, raw, mark)
+        let arguments = || format!("FMUstate = {:?}", state.pointer);
+        self.finish_into(FUNCTION, raw, mark, arguments, Some(state.phase))
     }
 
     /// fmi2FreeFMUstate.
     pub fn free_fmu_state(&mut self, state: FmuState) -> Result<(), ImportError> {
-        const FUNCTION: &str = "fmi2FreeFMUstate";
+        const FUNCTION: Call = Call::FreeFmuState;
         let f = self.state_function(|f| f.free_fmu_state, FUNCTION)?;
         self.check_owner(&state, FUNCTION)?;
         self.live_states.retain(|&p| p != state.pointer);
@@ -727,13 +833,15 @@ impl Instance {
         let mut pointer = state.pointer;
         // SAFETY: component is live; the state is this instance's, freed once.
         let raw = unsafe { f(self.component, &mut pointer) };
-        self.finish(FUNCTION, raw, mark)
+        self.finish(FUNCTION, raw, mark, || {
+            format!("FMUstate = {:?}", state.pointer)
+        })
     }
 
     /// fmi2SerializedFMUstateSize + fmi2SerializeFMUstate: the state as bytes.
     pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, ImportError> {
-        const SIZE: &str = "fmi2SerializedFMUstateSize";
-        const FUNCTION: &str = "fmi2SerializeFMUstate";
+        const SIZE: Call = Call::SerializedFmuStateSize;
+        const FUNCTION: Call = Call::SerializeFmuState;
         let size_of = self.state_function(|f| f.serialized_fmu_state_size, SIZE)?;
         let serialize = self.state_function(|f| f.serialize_fmu_state, FUNCTION)?;
         self.check_owner(state, FUNCTION)?;
@@ -741,7 +849,9 @@ impl Instance {
         let mut size = 0usize;
         // SAFETY: component is live; the state is this instance's.
         let raw = unsafe { size_of(self.component, state.pointer, &mut size) };
-        self.finish(SIZE, raw, mark)?;
+        self.finish(SIZE, raw, mark, || {
+            format!("FMUstate = {:?}, size = {size}", state.pointer)
+        })?;
         let mut bytes = vec![0u8; size];
         let mark = self.begin(FUNCTION)?;
         // SAFETY: bytes has exactly `size` bytes.
@@ -753,14 +863,16 @@ impl Instance {
                 size,
             )
         };
-        self.finish(FUNCTION, raw, mark)?;
+        self.finish(FUNCTION, raw, mark, || {
+            format!("FMUstate = {:?}, size = {size}", state.pointer)
+        })?;
         Ok(bytes)
     }
 
     /// fmi2DeSerializeFMUstate: a state of this instance from bytes made by
     /// `serialize_fmu_state` (of any instance of the same FMU).
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, ImportError> {
-        const FUNCTION: &str = "fmi2DeSerializeFMUstate";
+        const FUNCTION: Call = Call::DeSerializeFmuState;
         let f = self.state_function(|f| f.de_serialize_fmu_state, FUNCTION)?;
         let mark = self.begin(FUNCTION)?;
         let mut pointer: ffi::Fmi2FmuState = std::ptr::null_mut();
@@ -773,8 +885,10 @@ impl Instance {
                 &mut pointer,
             )
         };
-        self.finish(FUNCTION, raw, mark)?;
-        Ok(self.adopt(pointer))
+        self.finish(FUNCTION, raw, mark, || {
+            format!("size = {}, FMUstate = {pointer:?}", bytes.len())
+        })?;
+        Ok(self.adopt(pointer, InstanceState::StepComplete))
     }
 }
 
@@ -783,7 +897,7 @@ impl std::fmt::Debug for Instance {
         f.debug_struct("Instance")
             .field("name", &self.name)
             .field("fmu", &self.shared.label())
-            .field("fatal", &self.fatal)
+            .field("state", &self.state)
             .finish()
     }
 }
@@ -791,7 +905,7 @@ impl std::fmt::Debug for Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         self.shared.live_instances.fetch_sub(1, Ordering::AcqRel);
-        if self.fatal {
+        if self.state == InstanceState::Fatal {
             log::error!(
                 "instance \"{}\" returned fmi2Fatal earlier: not calling fmi2FreeInstance (its \
                  memory is leaked)",
@@ -813,6 +927,11 @@ impl Drop for Instance {
         unsafe {
             (self.functions().free_instance)(self.component);
         }
+        if self.trace != Trace::Off {
+            let state = self.state;
+            self.trace
+                .emit(&self.name, Call::FreeInstance, "", Status::Ok, state);
+        }
         // SAFETY: the FMU has released the instance; neither box is used again.
         unsafe {
             ManuallyDrop::drop(&mut self.callbacks);
@@ -826,5 +945,46 @@ fn fmi2_boolean(value: bool) -> ffi::Fmi2Boolean {
         ffi::FMI2_TRUE
     } else {
         ffi::FMI2_FALSE
+    }
+}
+
+/// The values pointer of an array call, shown in the call trace.
+trait Values: Copy {
+    /// The `len` values behind the pointer, as text.
+    fn show(self, len: usize) -> String;
+}
+
+/// Numbers (fmi2Real, fmi2Integer, fmi2Boolean) behind a const or mut pointer.
+macro_rules! numbers {
+    ($($t:ty),*) => {$(
+        impl Values for *const $t {
+            fn show(self, len: usize) -> String {
+                // SAFETY: called right after the FMU call the pointer was made for, with its
+                // length; the slice it points to is still borrowed by the caller.
+                format!("{:?}", unsafe { std::slice::from_raw_parts(self, len) })
+            }
+        }
+        impl Values for *mut $t {
+            fn show(self, len: usize) -> String {
+                self.cast_const().show(len)
+            }
+        }
+    )*};
+}
+numbers!(f64, c_int);
+
+impl Values for *const ffi::Fmi2String {
+    fn show(self, len: usize) -> String {
+        // SAFETY: as for numbers; each string pointer is null or a C string valid until the
+        // FMU's next call (the trace runs before it).
+        let pointers = unsafe { std::slice::from_raw_parts(self, len) };
+        let texts: Vec<String> = pointers.iter().map(|&p| unsafe { c_text(p) }).collect();
+        format!("{texts:?}")
+    }
+}
+
+impl Values for *mut ffi::Fmi2String {
+    fn show(self, len: usize) -> String {
+        self.cast_const().show(len)
     }
 }
