@@ -214,7 +214,7 @@ impl Instance {
         call: Call,
         raw: c_int,
         mark: u64,
-        arguments: impl FnOnce() -> String,
+        arguments: impl Fn() -> String,
     ) -> Result<(), ImportError> {
         self.finish_into(call, raw, mark, arguments, None)
     }
@@ -227,7 +227,27 @@ impl Instance {
         call: Call,
         raw: c_int,
         mark: u64,
-        arguments: impl FnOnce() -> String,
+        arguments: impl Fn() -> String,
+        restored: Option<InstanceState>,
+    ) -> Result<(), ImportError> {
+        if raw == ffi::FMI2_OK && self.trace == Trace::Off {
+            // The hot path: `call` is a constant here, so for the value accessors the next
+            // state folds to the current one.
+            self.state = restored.unwrap_or_else(|| call.next(self.state, Status::Ok));
+            return Ok(());
+        }
+        self.finish_slow(call, raw, mark, &arguments, restored)
+    }
+
+    /// [`Self::finish_into`] when the call did not return fmi2OK or the trace is on.
+    #[cold]
+    #[inline(never)]
+    fn finish_slow(
+        &mut self,
+        call: Call,
+        raw: c_int,
+        mark: u64,
+        arguments: &dyn Fn() -> String,
         restored: Option<InstanceState>,
     ) -> Result<(), ImportError> {
         let status = Status::from_raw(raw);

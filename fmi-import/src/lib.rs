@@ -9,6 +9,12 @@
 //! Variables are always resolved by name (`real_ref`, `integer_ref`, ...): no value reference is
 //! assumed anywhere.
 //!
+//! Call order: each instance tracks its FMI 2.0 CS state ([`InstanceState`]) and refuses, with
+//! [`ImportError::CallOrder`] and without calling the FMU, a call the standard forbids in it; the
+//! table of allowed calls is [`Call`]. Call trace: `SRTHS_FMI_TRACE=1` ([`TRACE_VAR`]) writes
+//! every FMI call with its arguments, status and the state after it to stderr, or the `log`
+//! target [`TRACE_TARGET`] at level trace; off by default.
+//!
 //! Logging: the FMU's messages go through the `log` facade, target `srths::fmu` (the binary
 //! chooses the backend, e.g. env_logger); the last messages of each instance also end up in the
 //! errors of failing calls. Status policy: see [`instance`].
