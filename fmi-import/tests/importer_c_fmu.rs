@@ -730,3 +730,34 @@ fn the_call_trace_lists_every_call_in_order() {
     assert_eq!(run(None), Vec::<String>::new());
     assert_eq!(run(Some("0")), Vec::<String>::new());
 }
+
+#[test]
+fn the_call_trace_goes_to_its_log_target_when_that_is_enabled() {
+    let (_folder, path) = good_fmu();
+    let fmu = Fmu::open(&path).unwrap();
+    // The recorder enables every target at level trace, srths::fmi_trace included.
+    recorder();
+    let mut instance = initialized(&fmu, "logged trace");
+    instance.do_step(0.0, 0.25).unwrap();
+    let traced: Vec<(log::Level, String)> = logged_containing("instance \"logged trace\": fmi2")
+        .into_iter()
+        .filter(|(_, target, _)| target == srths_fmi_import::TRACE_TARGET)
+        .map(|(level, _, message)| (level, message))
+        .collect();
+    let calls: Vec<&str> = traced
+        .iter()
+        .map(|(_, m)| m.split('(').next().unwrap())
+        .collect();
+    assert_eq!(
+        calls,
+        [
+            "instance \"logged trace\": fmi2Instantiate",
+            "instance \"logged trace\": fmi2SetupExperiment",
+            "instance \"logged trace\": fmi2EnterInitializationMode",
+            "instance \"logged trace\": fmi2ExitInitializationMode",
+            "instance \"logged trace\": fmi2DoStep",
+        ],
+        "{traced:#?}"
+    );
+    assert!(traced.iter().all(|(level, _)| *level == log::Level::Trace));
+}
