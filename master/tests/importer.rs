@@ -287,3 +287,46 @@ fn independent_instances_run_in_parallel_threads() {
     // Linear structure: the response scales with the constant input.
     assert_eq!(results[1][0], results[0][0] * -2.0);
 }
+
+/// The importer refuses, without calling the FMU, what the FMI 2.0 CS state machine forbids:
+/// the packaged structure FMU is never stepped before initialization or after fmi2Terminate.
+#[test]
+fn calls_out_of_order_are_refused_before_they_reach_the_fmu() {
+    use srths::importer::{Call, ImportError, InstanceState};
+    let fmu = open();
+    let refs = refs(&fmu);
+    let mut instance = fmu.instantiate("out of order", false).unwrap();
+    let refused = |result: Result<(), ImportError>, call: Call, state: InstanceState| {
+        let error = result.unwrap_err();
+        assert!(
+            matches!(error, ImportError::CallOrder { call: c, state: s, .. } if c == call && s == state),
+            "{error}"
+        );
+    };
+    refused(
+        instance.do_step(0.0, H),
+        Call::DoStep,
+        InstanceState::Instantiated,
+    );
+    refused(
+        instance.get_real(&refs.outputs[..1], &mut [0.0]),
+        Call::GetReal,
+        InstanceState::Instantiated,
+    );
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    refused(
+        instance.do_step(0.0, H),
+        Call::DoStep,
+        InstanceState::InitializationMode,
+    );
+    instance.exit_initialization_mode().unwrap();
+    // The FMU checks that each step starts where the last ended: the refused steps never ran.
+    instance.do_step(0.0, H).unwrap();
+    instance.terminate().unwrap();
+    refused(
+        instance.do_step(H, H),
+        Call::DoStep,
+        InstanceState::Terminated,
+    );
+}
