@@ -196,7 +196,7 @@ fn relative_path(name: &str) -> Option<PathBuf> {
 
 /// Unpacks the archive at `path` into a fresh temporary folder (removed when the returned
 /// `TempDir` is dropped), named after this process so that a later run can remove it if this
-/// process is killed (see [`remove_stale_folders`]).
+/// process is killed (see `remove_stale_folders`).
 ///
 /// The archive is untrusted: only regular files and folders are unpacked (a link, device, FIFO
 /// or socket entry is refused, so the folder never holds a link), no entry may leave the folder,
