@@ -86,6 +86,10 @@ pub struct Lock {
     file: Option<File>,
 }
 
+/// How long a held lock is retried before [`Lock::take`] refuses (a real second writer holds it
+/// for its whole campaign).
+const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(2);
+
 impl Lock {
     /// Takes the lock `path` for writing `what` (e.g. `campaign folder X`), or refuses naming
     /// the pid of the process that holds it. A file system without locks gives a warning and
@@ -98,7 +102,16 @@ impl Lock {
             .truncate(false)
             .open(path)
             .with_context(|| format!("cannot open the lock file {}", path.display()))?;
-        match file.try_lock() {
+        // A process forked by another thread of this one and not yet exec'd shares the open
+        // file description of a lock just released (the fd is close-on-exec, so only until its
+        // exec): a held lock is retried for up to LOCK_WAIT before it counts as another writer's.
+        let start = std::time::Instant::now();
+        let mut attempt = file.try_lock();
+        while matches!(attempt, Err(TryLockError::WouldBlock)) && start.elapsed() < LOCK_WAIT {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+            attempt = file.try_lock();
+        }
+        match attempt {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
                 let mut pid = String::new();
