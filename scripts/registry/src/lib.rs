@@ -21,6 +21,35 @@ pub struct Resource {
     pub path: String,
 }
 
+/// One input's excitation in an FMU's C-ABI test case: `amplitude * sin(2 pi frequency t)`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AbiInput {
+    /// The input variable's name.
+    pub name: String,
+    /// Amplitude, in the SI unit of the input.
+    pub amplitude: f64,
+    /// Frequency (Hz).
+    pub frequency: f64,
+}
+
+/// What the generic C-ABI checks (tests/abi) need to know of an FMU beyond its model
+/// description: the `[fmu.abi]` table of its entry.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AbiCase {
+    /// Real parameters whose physical range is strictly positive; the reset check also changes
+    /// them by 10 %, so together they must change an output.
+    #[serde(default)]
+    pub positive_parameters: Vec<String>,
+    /// The excitation of a test run, one entry per input (none for an FMU without inputs: then
+    /// the checks that need an input do not run).
+    #[serde(default)]
+    pub inputs: Vec<AbiInput>,
+    /// Communication steps of one test run (a few hundred milliseconds of model time).
+    pub steps: usize,
+}
+
 /// One FMU (the keys are documented in `fmus.toml`).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -39,6 +68,12 @@ pub struct Fmu {
     pub resources: Vec<Resource>,
     /// The in-process reference example of `model_crate` (tests/interop).
     pub reference: Option<String>,
+    /// Whether the master links the model to run it in-process (`backend = "in-process"`); the
+    /// master then needs `model_crate` as a dependency.
+    #[serde(default)]
+    pub in_process: bool,
+    /// The C-ABI test case.
+    pub abi: AbiCase,
 }
 
 impl Fmu {
@@ -135,7 +170,7 @@ mod tests {
 
     fn entry(id: &str, package: &str) -> String {
         format!(
-            "[[fmu]]\nmodel_identifier = \"{id}\"\ncrate = \"c\"\npackage = \"{package}\"\nmodel = \"m::M\"\n"
+            "[[fmu]]\nmodel_identifier = \"{id}\"\ncrate = \"c\"\npackage = \"{package}\"\nmodel = \"m::M\"\nabi = {{ steps = 1 }}\n"
         )
     }
 

@@ -1293,33 +1293,42 @@ pub fn reset_restores_start_values(case: &Case) {
     );
 }
 
-/// Emits one `#[test]` per generic check for a [`Case`] constant:
-/// `srths_abi_tests::abi_checks!(CASE);` in an FMU's test file.
+/// Emits one `#[test]` per generic check for a [`Case`] constant (tests/generic.rs runs it for
+/// every FMU of the registry): `abi_checks!(CASE)` for an FMU with inputs, and
+/// `abi_checks!(@without_inputs CASE)` for one without, which runs every check that does not
+/// set or scale an input (illegal calls, unknown value references, wrong types, NULL pointers,
+/// huge steps, unsupported functions, threads and reset use `case.inputs[0]` or the inputs'
+/// excitation; such an FMU covers threads and reset in its own test file).
 #[macro_export]
 macro_rules! abi_checks {
     ($case:expr) => {
+        $crate::abi_checks!(@without_inputs $case);
         $crate::abi_checks!(@tests $case;
-            life_cycle,
-            exports_exactly_fmi2_cs,
             illegal_calls_are_rejected,
             unknown_value_references_are_rejected,
             wrong_types_are_rejected,
             null_pointers_are_rejected,
+            huge_steps_are_refused,
+            unsupported_functions_are_errors,
+            threads_match_a_serial_run,
+            reset_restores_start_values,
+        );
+    };
+    (@without_inputs $case:expr) => {
+        $crate::abi_checks!(@tests $case;
+            life_cycle,
+            exports_exactly_fmi2_cs,
             fixed_parameters_cannot_change_after_init,
             non_finite_values_are_rejected,
             out_of_range_parameters_are_rejected,
             bad_steps_are_rejected,
-            huge_steps_are_refused,
             bad_instantiations_return_null,
-            unsupported_functions_are_errors,
             null_callbacks_and_resource_locations_work,
             percent_signs_are_printed_literally,
             debug_logging_honours_categories,
             state_rollback_is_exact,
             serialized_state_round_trips,
             corrupted_states_are_rejected,
-            threads_match_a_serial_run,
-            reset_restores_start_values,
         );
 
         #[test]

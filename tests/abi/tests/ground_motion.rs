@@ -1,8 +1,9 @@
-//! C-ABI tests of the ground-motion FMU (`libsrths_ground_motion.so`), loaded with dlopen.
+//! C-ABI tests particular to the ground-motion FMU (`libsrths_ground_motion.so`), loaded with
+//! dlopen.
 //!
 //! It has no inputs, so the generic checks that set or scale `case.inputs[0]` (illegal calls,
 //! unknown value references, wrong types, NULL pointers, unsupported functions, threads, reset)
-//! do not apply as written; every other generic check runs. The checks below cover threads and
+//! do not apply as written; every other generic check runs in generic.rs. The checks below cover threads and
 //! reset with the intensity and the record in place of an input, and what is particular to this
 //! FMU: the record read from the resources folder the host passes, and a bad record failing
 //! fmi2ExitInitializationMode with file and line. (The argument and state checks that need an
@@ -15,29 +16,6 @@ use std::ffi::CString;
 use std::path::PathBuf;
 
 const CASE: Case = srths_abi_tests::cases::GROUND_MOTION;
-
-srths_abi_tests::abi_checks!(@tests CASE;
-    life_cycle,
-    exports_exactly_fmi2_cs,
-    fixed_parameters_cannot_change_after_init,
-    non_finite_values_are_rejected,
-    out_of_range_parameters_are_rejected,
-    bad_steps_are_rejected,
-    bad_instantiations_return_null,
-    null_callbacks_and_resource_locations_work,
-    percent_signs_are_printed_literally,
-    debug_logging_honours_categories,
-    state_rollback_is_exact,
-    serialized_state_round_trips,
-    corrupted_states_are_rejected,
-);
-
-#[test]
-fn model_description_obeys_fmi_rules() {
-    let md = &CASE.fmu().md;
-    md.check_fmi_rules().unwrap();
-    assert_eq!(md.model_identifier(), "srths_ground_motion");
-}
 
 /// A fresh folder under the temp dir holding `files` (name, content), and its file URI.
 fn resources(tag: &str, files: &[(&str, &str)]) -> (PathBuf, String) {

@@ -1,12 +1,10 @@
-//! C-ABI tests of the structure FMU (`libsrths_structure.so`), loaded with dlopen like any
-//! FMI host loads it. The checks are generic (see `srths_abi_tests::checks`).
+//! C-ABI tests particular to the structure FMU (`libsrths_structure.so`), loaded with dlopen
+//! like any FMI host loads it; its generic checks run in generic.rs.
 
 use srths_abi_tests::checks::{self, Case};
 use srths_abi_tests::{Instance, VarType};
 
 const CASE: Case = srths_abi_tests::cases::STRUCTURE;
-
-srths_abi_tests::abi_checks!(CASE);
 
 #[test]
 fn no_string_variables_and_get_string_rejects_a_real() {
