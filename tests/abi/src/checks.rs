@@ -731,18 +731,19 @@ pub fn bad_steps_are_rejected(case: &Case) {
     rejected(&inst, s, &["fmi2SetupExperiment", "startTime"]);
 }
 
-/// Issue 12, item 8: a step that needs more internal steps than the layer's cap (h = 1e300 s
-/// never returned, 1e6 s took minutes) is refused at once with fmi2Error naming the cap; the
-/// FMU does not advance and keeps stepping normally. A 10 s step (40960 substeps at 4096 Hz,
-/// as a host with a coarse output interval asks) is accepted.
-pub fn huge_steps_are_refused(case: &Case) {
+/// Issue 12, item 8: a huge step (h = 1e300 s never returned, 1e6 s took minutes) returns at
+/// once (within 1 s). A model that sub-steps refuses it with fmi2Error naming the layer's cap
+/// of internal steps, does not advance and keeps stepping normally; a model whose step is exact
+/// for any h (one internal step) takes it and its outputs stay finite. A 10 s step (40960
+/// substeps at 4096 Hz, as a host with a coarse output interval asks) is accepted.
+pub fn huge_steps_return_at_once(case: &Case) {
     let f = case.fmu();
     let h = case.h();
-    let inst = Instance::new(f);
-    initialize(&inst, &[]);
-    inst.take_log();
-    let reference = output_bits(&inst);
     for step in [1e300, f64::MAX, 1e6] {
+        let inst = Instance::new(f);
+        initialize(&inst, &[]);
+        inst.take_log();
+        let reference = output_bits(&inst);
         let start = std::time::Instant::now();
         let status = inst.do_step(0.0, step);
         assert!(
@@ -750,20 +751,31 @@ pub fn huge_steps_are_refused(case: &Case) {
             "h = {step} s took {:?}",
             start.elapsed()
         );
+        if status == OK {
+            assert_eq!(inst.last_successful_time(), Ok(step));
+            let values = inst
+                .get_real(&outputs(f, VarType::Real))
+                .unwrap_or_else(|s| panic!("fmi2GetReal gave {s}: {:#?}", inst.take_log()));
+            assert!(
+                values.iter().all(|v| v.is_finite()),
+                "h = {step} s: non-finite outputs {values:?}"
+            );
+            continue;
+        }
         rejected(&inst, status, &["fmi2DoStep", "internal steps", "1048576"]);
         assert_eq!(inst.last_successful_time(), Ok(0.0));
         assert!(
             output_bits(&inst) == reference,
             "a refused step changed the outputs"
         );
+        ok(
+            &inst,
+            inst.do_step(0.0, h),
+            "fmi2DoStep after a refused one",
+        );
+        ok(&inst, inst.do_step(h, 10.0), "a 10 s step");
+        assert_eq!(inst.last_successful_time(), Ok(h + 10.0));
     }
-    ok(
-        &inst,
-        inst.do_step(0.0, h),
-        "fmi2DoStep after a refused one",
-    );
-    ok(&inst, inst.do_step(h, 10.0), "a 10 s step");
-    assert_eq!(inst.last_successful_time(), Ok(h + 10.0));
 }
 
 /// fmi2Instantiate returns NULL and logs the reason for a wrong GUID, a wrong fmuType, a NULL
@@ -1308,7 +1320,7 @@ macro_rules! abi_checks {
             unknown_value_references_are_rejected,
             wrong_types_are_rejected,
             null_pointers_are_rejected,
-            huge_steps_are_refused,
+            huge_steps_return_at_once,
             unsupported_functions_are_errors,
             threads_match_a_serial_run,
             reset_restores_start_values,
