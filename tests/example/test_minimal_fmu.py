@@ -19,14 +19,14 @@ ID = "srths_example_lag"
 
 @pytest.fixture(scope="module")
 def fmu(tmp_path_factory) -> Path:
-    """The example FMU, built (release) and packaged as its README says."""
+    """The example FMU, packaged as its README says (scripts/test builds the release library
+    and the packager: `cargo build --release -p example-lag-fmu -p example-lag`)."""
     out = tmp_path_factory.mktemp("example-fmu")
-    env = dict(os.environ, CARGO_TARGET_DIR=str(TARGET))
-    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "example-lag-fmu"],
-                   cwd=ROOT, env=env, check=True)
-    subprocess.run(["cargo", "run", "--release", "--quiet", "-p", "example-lag", "--bin",
-                    "package-example-lag", "--", str(TARGET), str(out)],
-                   cwd=ROOT, env=env, check=True)
+    packager = TARGET / "release" / "package-example-lag"
+    for binary in (TARGET / "release" / f"lib{ID}.so", packager):
+        assert binary.is_file(), (f"{binary} is missing: build it with `cargo build --release "
+                                  "-p example-lag-fmu -p example-lag`")
+    subprocess.run([str(packager), str(TARGET), str(out)], cwd=ROOT, check=True)
     path = out / f"{ID}.fmu"
     assert path.is_file(), f"the packager did not write {path}"
     return path

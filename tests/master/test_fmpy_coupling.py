@@ -22,12 +22,13 @@ STUDY = fmpy_coupling.Study(fmpy_coupling.DEFAULT_STUDY, FMU_DIR)
 
 
 def srths_binary():
-    """$SRTHS_BIN, else the release binary built here with cargo."""
+    """$SRTHS_BIN, else the release binary of the target folder (scripts/test builds it)."""
     if "SRTHS_BIN" in os.environ:
         return os.environ["SRTHS_BIN"]
-    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "srths"], cwd=ROOT, check=True)
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    return str(target / "release" / "srths")
+    binary = target / "release" / "srths"
+    assert binary.is_file(), f"{binary} is missing: build it with `cargo build --release -p srths`"
+    return str(binary)
 
 
 @pytest.fixture(scope="module")

@@ -48,10 +48,11 @@ def problem(fun, seed, n=200, n_train=160):
 
 
 def run_rust(prob_path, out_path, ot_path):
-    env = dict(os.environ)
-    env.setdefault("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
-    subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "srths-uq", "--example", "compare",
-                    "--", prob_path, out_path, ot_path], cwd=ROOT, env=env, check=True)
+    target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+    compare = os.path.join(target, "release", "examples", "compare")
+    assert os.path.isfile(compare), (f"{compare} is missing: build it with "
+                                     "`cargo build --release -p srths-uq --example compare`")
+    subprocess.run([compare, prob_path, out_path, ot_path], cwd=ROOT, check=True)
     return json.load(open(out_path))
 
 
