@@ -37,9 +37,16 @@ def _simulate_here(container, stop_time: float, recorded):
 def _simulate(container, stop_time: float, recorded):
     """fmpy.simulate_fmu of the container at 2^-12 s: time and the recorded signals, wall time (s).
 
-    In a fresh process, as a user runs it: in the pytest process, which has loaded the same FMU
-    binaries in earlier tests (test_validation), the container's fmi2Instantiate crashed with a
-    segmentation fault (seen 2026-12-15; under investigation, see the session note)."""
+    In a fresh process, as a user runs it. In the pytest process the container's
+    fmi2Instantiate crashes with a segmentation fault after test_validation's bad-record test,
+    which passes `logger=` to simulate_fmu. The fault is fmpy's (0.3.32), not an FMU's: its
+    native logger proxy (fmpy/logging/linux64/logging.so, `addLoggerProxy`) keeps one
+    process-wide pointer to the last Python logger; once that call's ctypes callback is
+    collected, the next message any FMU logs through fmpy's default callbacks jumps to freed
+    memory (gdb: logMessage in logging.so, called from the container's logger while it
+    configures). Reproduced without srths's container: simulate_fmu(srths_damper.fmu,
+    logger=...), gc.collect(), then simulate_fmu(srths_damper.fmu, debug_logging=True)
+    crashes the same way."""
     with multiprocessing.get_context("spawn").Pool(1) as pool:
         return pool.apply(_simulate_here, (container, stop_time, recorded))
 
