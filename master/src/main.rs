@@ -574,11 +574,6 @@ fn campaign_cmd(a: &CampaignArgs) -> Result<()> {
 }
 
 fn slurm(a: &SlurmArgs) -> Result<()> {
-    if a.design.common.system.is_some() {
-        bail!(
-            "srths campaign slurm does not take --system yet: run the study file it was exported from"
-        );
-    }
     let (s, design) = campaign_session(&a.design)?;
     let settings = CampaignSettings::new(&s.system, &s.record, s.backend.as_ref(), &design)?;
     // The options every array task repeats (the study and the FMUs are the job's copies).
@@ -605,6 +600,7 @@ fn slurm(a: &SlurmArgs) -> Result<()> {
     let job = srths::campaign::slurm::SlurmJob {
         study_file: c.study.study.clone(),
         fmu_dir: c.study.units.fmu_dir.clone(),
+        ssp: c.system.clone(),
         system: &s.system,
         settings: &settings,
         forward,

@@ -6,7 +6,10 @@
 #      with it (its dependency can no longer be met), `srths campaign status` shows the shard
 #      missing, and rerunning `srths campaign slurm --submit` resubmits that shard alone,
 #      after which the merge again equals the unsharded file;
-#   3. the benchmark: a 64-sample campaign unsharded on 2 workers against 4 array tasks of
+#   3. a campaign of an SSP archive written by `srths export-ssp` (the noise-driven study of the
+#      master's SSP tests), submitted with --system: the job folder holds the archive (no study
+#      file) and the merged results.csv is byte for byte the unsharded `srths campaign --system`;
+#   4. the benchmark: a 64-sample campaign unsharded on 2 workers against 4 array tasks of
 #      1 CPU each (Slurm's overhead per task), side by side.
 # Needs root (it installs slurm-wlm and munge with apt-get if they are missing, and runs the
 # daemons). Whatever happens, the cluster is stopped and the temporary folder removed.
@@ -31,7 +34,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 now() { local t=${EPOCHREALTIME//[.,]/}; echo $((t / 1000)); } # ms
-secs() { printf '%d.%03d s' $(($1 / 1000)) $(($1 % 1000)); }
+secs() { local m=$1 sign=''; ((m >= 0)) || { sign=-; m=$((-m)); }; printf '%s%d.%03d s' "$sign" $((m / 1000)) $((m % 1000)); }
 fail() { echo "campaign.sh: FAIL: $*" >&2; exit 1; }
 
 # Waits (at most $2 s) until job $1 has left the queue.
@@ -85,7 +88,24 @@ wait_job "$merge" 60
 cmp "$tmp/whole/results.csv" "$tmp/two/results.csv" || fail "after the resubmission the merge differs"
 echo "campaign.sh: a cancelled task was resubmitted alone and the merge equals the unsharded file"
 
-# 3. Benchmark: 64 full runs unsharded on 2 workers vs 4 array tasks of 1 CPU each.
+# 3. An SSP system: exported, sharded on Slurm from the copied archive, merged.
+"$srths" export-ssp --study "$root/master/tests/data/ssp/noise-driven.toml" --fmu-dir "$fmus" \
+    --out "$tmp/noise.ssp" >/dev/null
+"$srths" campaign --samples 8 --system "$tmp/noise.ssp" --out "$tmp/ssp-whole" --quiet >/dev/null
+out=$("$srths" campaign slurm --samples 8 --system "$tmp/noise.ssp" --tasks 4 --out "$tmp/ssp" --submit)
+echo "$out"
+array=$(sed -n 's/.*submitted array job \([0-9]*\).*/\1/p' <<<"$out")
+merge=$(sed -n 's/.*and merge job \([0-9]*\).*/\1/p' <<<"$out")
+[[ -n $array && -n $merge ]] || fail "no job ids in: $out"
+grep -q -- "--system $tmp/ssp/slurm/system/noise.ssp" "$tmp/ssp/slurm/campaign.sbatch" \
+    || fail "the array job does not run the copied archive"
+[[ ! -e $tmp/ssp/slurm/study.toml ]] || fail "a system job copied a study file"
+wait_job "$array" 120
+wait_job "$merge" 60
+cmp "$tmp/ssp-whole/results.csv" "$tmp/ssp/results.csv" || fail "the merged --system campaign differs from the unsharded one"
+echo "campaign.sh: a --system campaign as 4 array tasks merged to the unsharded results.csv, byte for byte"
+
+# 4. Benchmark: 64 full runs unsharded on 2 workers vs 4 array tasks of 1 CPU each.
 big=(--samples 64)
 t0=$(now)
 "$srths" campaign "${big[@]}" --fmu-dir "$fmus" --workers 2 --out "$tmp/big-whole" --quiet >/dev/null

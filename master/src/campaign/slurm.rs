@@ -4,9 +4,10 @@
 //!
 //! Everything a task reads is copied into the campaign folder first, so that every node reads
 //! the same bytes: the srths binary, the study file, the FMUs and a record file, under
-//! `OUT/slurm/`. The campaign folder must be on a file system all nodes share (as a cluster's
-//! home or scratch file system is). An FMU or a record named by an absolute path outside the
-//! study's folder and the FMU folder is read where it is (a warning says so).
+//! `OUT/slurm/`; for an SSP system (`--system`), the archive (or its folder, whole) instead of the
+//! study and the FMUs. The campaign folder must be on a file system all nodes share (as a
+//! cluster's home or scratch file system is). An FMU or a record named by an absolute path outside
+//! the study's folder and the FMU folder is read where it is (a warning says so).
 
 use super::merge::{ranges, unfinished_shards};
 use super::{CAMPAIGN_JSON, CampaignSettings, json_differences, read_json};
@@ -23,6 +24,9 @@ pub struct SlurmJob<'a> {
     pub study_file: Option<PathBuf>,
     /// The folder `{fmu_dir}` stands for.
     pub fmu_dir: PathBuf,
+    /// The SSP system (an .ssp archive or its folder) the campaign runs instead of a study file
+    /// (`--system`): copied whole, the tasks run `--system` on the copy.
+    pub ssp: Option<PathBuf>,
     /// The checked system.
     pub system: &'a System,
     /// The campaign's settings (checked against a campaign already in the folder).
@@ -78,6 +82,29 @@ fn copy(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Copies the folder `from` to `to` (regular files and folders; a link or other file is an
+/// error naming it), file by file with [`copy`].
+fn copy_dir(from: &Path, to: &Path) -> Result<()> {
+    for entry in
+        std::fs::read_dir(from).with_context(|| format!("cannot read {}", from.display()))?
+    {
+        let entry = entry.with_context(|| format!("cannot read {}", from.display()))?;
+        let (path, kind) = (entry.path(), entry.file_type()?);
+        let target = to.join(entry.file_name());
+        if kind.is_dir() {
+            copy_dir(&path, &target)?;
+        } else if kind.is_file() {
+            copy(&path, &target)?;
+        } else {
+            bail!(
+                "{}: not a regular file or folder (a system folder holds only those)",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Where a file the study names goes in the job folder: the FMU folder's files to `fmus/`,
 /// files below the study's folder to the same relative place; `None` for others (read in place).
 fn relocate(path: &Path, fmu_dir: &Path, study_dir: &Path, job: &Path) -> Option<PathBuf> {
@@ -90,6 +117,39 @@ fn relocate(path: &Path, fmu_dir: &Path, study_dir: &Path, job: &Path) -> Option
         Ok(rel) if !rel.as_os_str().is_empty() && !rel.starts_with("fmus") => Some(job.join(rel)),
         _ => None,
     }
+}
+
+/// Copies the study file and its FMUs into the job folder; the options that name them.
+fn copy_study(j: &SlurmJob, job: &Path) -> Result<String> {
+    let study = job.join("study.toml");
+    let study_dir = match &j.study_file {
+        Some(f) => {
+            copy(f, &study)?;
+            std::fs::canonicalize(f.parent().unwrap_or(Path::new(".")))?
+        }
+        None => {
+            std::fs::write(&study, DEFAULT_STUDY_TEXT)?;
+            PathBuf::from("/nonexistent")
+        }
+    };
+    let fmu_dir = std::fs::canonicalize(&j.fmu_dir).unwrap_or_else(|_| j.fmu_dir.clone());
+    for u in &j.system.study.units {
+        let fmu = std::fs::canonicalize(&u.fmu)
+            .with_context(|| format!("unit {}: {}", u.name, u.fmu.display()))?;
+        match relocate(&fmu, &fmu_dir, &study_dir, job) {
+            Some(to) => copy(&fmu, &to)?,
+            None => eprintln!(
+                "srths: warning: unit {}: {} is read in place by every task (it is neither in the FMU folder nor below the study's folder)",
+                u.name,
+                fmu.display()
+            ),
+        }
+    }
+    Ok(format!(
+        "--study {} \\\n    --fmu-dir {}",
+        quote(&study.display().to_string()),
+        quote(&job.join("fmus").display().to_string())
+    ))
 }
 
 /// Writes `OUT/slurm/campaign.sbatch` and `OUT/slurm/merge.sbatch` and copies what the tasks
@@ -135,30 +195,20 @@ pub fn write_job(j: &SlurmJob) -> Result<Scripts> {
     let exe = std::env::current_exe().context("cannot locate the srths binary")?;
     let srths = job.join("srths");
     copy(&exe, &srths)?;
-    let study = job.join("study.toml");
-    let study_dir = match &j.study_file {
-        Some(f) => {
-            copy(f, &study)?;
-            std::fs::canonicalize(f.parent().unwrap_or(Path::new(".")))?
+    // The system: the study and its FMUs, or the SSP system whole.
+    let what = match &j.ssp {
+        Some(ssp) => {
+            let name = ssp.file_name().context("the system's file name")?;
+            let to = job.join("system").join(name);
+            if ssp.is_dir() {
+                copy_dir(ssp, &to)?;
+            } else {
+                copy(ssp, &to)?;
+            }
+            format!("--system {}", quote(&to.display().to_string()))
         }
-        None => {
-            std::fs::write(&study, DEFAULT_STUDY_TEXT)?;
-            PathBuf::from("/nonexistent")
-        }
+        None => copy_study(j, &job)?,
     };
-    let fmu_dir = std::fs::canonicalize(&j.fmu_dir).unwrap_or_else(|_| j.fmu_dir.clone());
-    for u in &j.system.study.units {
-        let fmu = std::fs::canonicalize(&u.fmu)
-            .with_context(|| format!("unit {}: {}", u.name, u.fmu.display()))?;
-        match relocate(&fmu, &fmu_dir, &study_dir, &job) {
-            Some(to) => copy(&fmu, &to)?,
-            None => eprintln!(
-                "srths: warning: unit {}: {} is read in place by every task (it is neither in the FMU folder nor below the study's folder)",
-                u.name,
-                fmu.display()
-            ),
-        }
-    }
     let mut forward = j.forward.clone();
     let e = &j.system.study.excitation;
     if let RecordSource::File(r) = &e.record {
@@ -204,8 +254,7 @@ pub fn write_job(j: &SlurmJob) -> Result<Scripts> {
          {directives}\n\
          set -euo pipefail\n\
          exec {srths} campaign \\\n    \
-             --study {study} \\\n    \
-             --fmu-dir {fmus} \\\n    \
+             {what} \\\n    \
              --shard \"$SLURM_ARRAY_TASK_ID/{n}\" \\\n    \
              --workers \"${{SLURM_CPUS_PER_TASK:-1}}\" \\\n    \
              --out {out} --quiet{args}\n",
@@ -214,8 +263,6 @@ pub fn write_job(j: &SlurmJob) -> Result<Scripts> {
         title = j.system.study.title,
         directives = directives.join("\n"),
         srths = quote(&srths.display().to_string()),
-        study = quote(&study.display().to_string()),
-        fmus = quote(&job.join("fmus").display().to_string()),
         args = if args.is_empty() {
             String::new()
         } else {
