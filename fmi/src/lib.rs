@@ -1,6 +1,6 @@
 //! The FMI 2.0 Co-Simulation export layer of srths.
 //!
-//! A model declares its variables once with [`variables!`] (the constants, value references,
+//! A model declares its variables once with [`variables!`] (typed handles, value references,
 //! `depends_on` by name, the table, its compile-time check and the parameter struct's
 //! `from_values`) and implements the safe [`Model`] trait (its variable table, initialise, calculate
 //! outputs, do a step; its state is serde-serialisable); this crate owns everything else: the
@@ -29,5 +29,5 @@ pub mod variable;
 pub use description::{guid, model_description};
 pub use instance::{FmiError, Instance, Phase, Status};
 pub use model::{MAX_INTERNAL_STEPS, Messages, Model, ModelInfo};
-pub use values::{Value, Values};
+pub use values::{Boolean, Handle, Integer, Real, Str, Value, ValueType, Values};
 pub use variable::{Causality, Initial, Kind, Range, Variability, Variable};

@@ -1,6 +1,7 @@
 //! A bad variable table fails `cargo build`, not a run: each file in `tests/ui/` declares a table
-//! with [`srths_fmi::variables!`] that breaks one rule, and must not compile, with the compiler
-//! output in the `.stderr` beside it (rewrite with `TRYBUILD=overwrite` after a deliberate
+//! with [`srths_fmi::variables!`] that breaks one rule (of the table, of the params struct's
+//! fields, or of the typed handles), and must not compile, with the compiler output in the
+//! `.stderr` beside it (rewrite with `TRYBUILD=overwrite` after a deliberate
 //! change of a message).
 
 #[test]

@@ -2,6 +2,7 @@
 //! source of the model description) and the [`Model`](srths_fmi::Model) implementation. The C exports are in the
 //! thin `fmu-controller/fmu` crate.
 
+use fmu_damper::actuator::ActuatorModel;
 use fmu_damper::fmu::{ACTUATOR_DAMPING_RANGE, ACTUATOR_SQUARE_RANGE};
 use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
@@ -30,7 +31,7 @@ pub const VELOCITY_RANGE: Range = Range::Between(1e-6, 100.0);
 pub const VARIANCE_RANGE: Range = Range::Between(1e-20, 1.0);
 
 srths_fmi::variables! {
-    params ControllerParams = ControllerParams::NOMINAL;
+    params ControllerParams;
     /// Control interval (s).
     pub CONTROL_INTERVAL => control_interval = parameter("control_interval", N.control_interval, Some("s"), INTERVAL_RANGE,
         "Control interval: a new command every interval, held in between, s (paper: 1/1024 s)");
@@ -64,15 +65,18 @@ srths_fmi::variables! {
     /// Kalman disturbance noise variance (m^2).
     pub DISTURBANCE_NOISE => disturbance_noise = parameter("kalman.disturbance_noise", N.disturbance_noise, Some("m2"), VARIANCE_RANGE,
         "Kalman filter: variance of the per-interval increment of the output disturbance, m^2 (decision)");
-    /// Actuator model numerator gain b0 (1/s^2).
-    pub B0 => actuator.b0 = parameter("actuator.b0", N.actuator.b0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
-        "Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU's actuator)");
-    /// Actuator model a1 (1/s).
-    pub A1 => actuator.a1 = parameter("actuator.a1", N.actuator.a1, Some("1/s"), ACTUATOR_DAMPING_RANGE,
-        "Prediction model G(s): a1, 1/s");
-    /// Actuator model a0 (1/s^2).
-    pub A0 => actuator.a0 = parameter("actuator.a0", N.actuator.a0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
-        "Prediction model G(s): a0, 1/s^2");
+    /// The prediction model of the actuator, G(s) = b0/(s^2 + a1 s + a0).
+    actuator: ActuatorModel {
+        /// Actuator model numerator gain b0 (1/s^2).
+        pub B0 => b0 = parameter("actuator.b0", N.actuator.b0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
+            "Prediction model G(s) = b0/(s^2 + a1 s + a0): b0, 1/s^2 (default: the damper FMU's actuator)");
+        /// Actuator model a1 (1/s).
+        pub A1 => a1 = parameter("actuator.a1", N.actuator.a1, Some("1/s"), ACTUATOR_DAMPING_RANGE,
+            "Prediction model G(s): a1, 1/s");
+        /// Actuator model a0 (1/s^2).
+        pub A0 => a0 = parameter("actuator.a0", N.actuator.a0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
+            "Prediction model G(s): a0, 1/s^2");
+    }
     /// Target displacement (m).
     pub X_REF = input("x_ref", 0.0, Some("m"),
         "Target displacement (the structure's first floor), m");
@@ -130,14 +134,14 @@ impl Model for ControllerFmu {
 
     fn calculate(&self, values: &mut Values) {
         let c = &self.controller;
-        values.set_real(&U, c.command());
-        values.set_real(&R_HAT, c.extrapolated_reference());
-        values.set_real(&X_HAT, c.estimated_displacement());
-        values.set_integer(&SOLVER_FAILURES, saturating_i32(c.solver_failures()));
-        values.set_boolean(&CONSTRAINT_ACTIVE, c.constraint_active());
+        values.set_real(U, c.command());
+        values.set_real(R_HAT, c.extrapolated_reference());
+        values.set_real(X_HAT, c.estimated_displacement());
+        values.set_integer(SOLVER_FAILURES, saturating_i32(c.solver_failures()));
+        values.set_boolean(CONSTRAINT_ACTIVE, c.constraint_active());
         // `clarabel_solves` keeps its name and meaning from before the active-set solver: the
         // control updates that needed the constrained QP.
-        values.set_integer(&CLARABEL_SOLVES, saturating_i32(c.constrained_solves()));
+        values.set_integer(CLARABEL_SOLVES, saturating_i32(c.constrained_solves()));
     }
 
     fn internal_steps(&self, h: f64) -> f64 {
@@ -153,7 +157,7 @@ impl Model for ControllerFmu {
     ) -> Result<(), String> {
         let result = self
             .controller
-            .step(values.real(&X_REF), values.real(&X_MEAS), h);
+            .step(values.real(X_REF), values.real(X_MEAS), h);
         for w in self.controller.take_warnings() {
             msg.warning(w);
         }

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 use srths_numerics::{SIM_STEP, substeps};
 
+use crate::actuator::ActuatorModel;
 use crate::{Damper, DamperParams};
 
 const N: DamperParams = DamperParams::NOMINAL;
@@ -33,16 +34,19 @@ pub const VOLTAGE_RANGE: Range = Range::Between(0.0, 100.0);
 pub const NOISE_RANGE: Range = Range::Between(0.0, 1e6);
 
 srths_fmi::variables! {
-    params DamperParams = DamperParams::NOMINAL;
-    /// Actuator numerator gain b0 (1/s^2).
-    pub B0 => actuator.b0 = parameter("actuator.b0", N.actuator.b0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
-        "Actuator G(s) = b0/(s^2 + a1 s + a0): numerator gain b0, 1/s^2");
-    /// Actuator damping coefficient a1 (1/s).
-    pub A1 => actuator.a1 = parameter("actuator.a1", N.actuator.a1, Some("1/s"), ACTUATOR_DAMPING_RANGE,
-        "Actuator G(s): coefficient a1, 1/s");
-    /// Actuator stiffness coefficient a0 (1/s^2).
-    pub A0 => actuator.a0 = parameter("actuator.a0", N.actuator.a0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
-        "Actuator G(s): coefficient a0, 1/s^2");
+    params DamperParams;
+    /// The actuator G(s) = b0/(s^2 + a1 s + a0).
+    actuator: ActuatorModel {
+        /// Actuator numerator gain b0 (1/s^2).
+        pub B0 => b0 = parameter("actuator.b0", N.actuator.b0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
+            "Actuator G(s) = b0/(s^2 + a1 s + a0): numerator gain b0, 1/s^2");
+        /// Actuator damping coefficient a1 (1/s).
+        pub A1 => a1 = parameter("actuator.a1", N.actuator.a1, Some("1/s"), ACTUATOR_DAMPING_RANGE,
+            "Actuator G(s): coefficient a1, 1/s");
+        /// Actuator stiffness coefficient a0 (1/s^2).
+        pub A0 => a0 = parameter("actuator.a0", N.actuator.a0, Some("1/s2"), ACTUATOR_SQUARE_RANGE,
+            "Actuator G(s): coefficient a0, 1/s^2");
+    }
     /// Passive viscous coefficient k_xa (N s/m).
     pub K_XA => k_xa = parameter("k_xa", N.k_xa, Some("N.s/m"), FORCE_COEFFICIENT_RANGE,
         "MR damper viscous coefficient, passive part, N s/m (paper: 9.78 N s/cm)");
@@ -120,12 +124,12 @@ impl Model for DamperFmu {
 
     fn calculate(&self, values: &mut Values) {
         let d = &self.damper;
-        values.set_real(&X_M, d.displacement());
-        values.set_real(&V_M, d.velocity());
-        values.set_real(&F, d.force());
-        values.set_real(&F_MEASURED, d.measured_force());
-        values.set_real(&VOLTAGE, d.voltage());
-        values.set_real(&W, d.dahl_state());
+        values.set_real(X_M, d.displacement());
+        values.set_real(V_M, d.velocity());
+        values.set_real(F, d.force());
+        values.set_real(F_MEASURED, d.measured_force());
+        values.set_real(VOLTAGE, d.voltage());
+        values.set_real(W, d.dahl_state());
     }
 
     fn internal_steps(&self, h: f64) -> f64 {
@@ -139,7 +143,7 @@ impl Model for DamperFmu {
         h: f64,
         _msg: &mut Messages,
     ) -> Result<(), String> {
-        self.damper.step(values.real(&U), h)
+        self.damper.step(values.real(U), h)
     }
 }
 

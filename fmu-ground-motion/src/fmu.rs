@@ -133,18 +133,18 @@ fn record_path(record: &str, resources: Option<&Path>) -> Result<Option<PathBuf>
 
 /// The record the parameters name, read with the master's reader.
 fn read_record(values: &Values, resources: Option<&Path>) -> Result<Record, String> {
-    let format = values.string(&FORMAT);
+    let format = values.string(FORMAT);
     let format = RecordFormat::from_label(format).ok_or_else(|| {
         let all: Vec<_> = RecordFormat::ALL.iter().map(|f| f.label()).collect();
         format!("parameter 'format': {format:?} is not one of {all:?}")
     })?;
-    let units = values.string(&UNITS);
+    let units = values.string(UNITS);
     let units = AccelUnit::from_label(units).ok_or_else(|| {
         let all: Vec<_> = AccelUnit::ALL.iter().map(|u| u.label()).collect();
         format!("parameter 'units': {units:?} is not one of {all:?}")
     })?;
-    let column = values.integer(&COLUMN) as usize;
-    match record_path(values.string(&RECORD), resources)? {
+    let column = values.integer(COLUMN) as usize;
+    match record_path(values.string(RECORD), resources)? {
         None => Ok(Record::default_record()),
         Some(path) => Record::read(&path, format, units, column).map_err(|e| format!("{e:#}")),
     }
@@ -174,15 +174,15 @@ impl Model for GroundMotionFmu {
         msg: &mut Messages,
     ) -> Result<Self, String> {
         let record = read_record(values, resources)?;
-        let duration = values.real(&DURATION);
+        let duration = values.real(DURATION);
         let motion = GroundMotion::new(
             &record,
-            values.real(&INTENSITY),
-            values.real(&TAIL),
+            values.real(INTENSITY),
+            values.real(TAIL),
             (duration > 0.0).then_some(duration),
         )
         .map_err(|e| format!("{e:#}"))?;
-        let pga = values.real(&INTENSITY) * record.pga();
+        let pga = values.real(INTENSITY) * record.pga();
         msg.event(format!(
             "record {} ({} samples, sha256 {}): played to {} s, zero tail to {} s",
             record.name,
@@ -199,10 +199,10 @@ impl Model for GroundMotionFmu {
     }
 
     fn calculate(&self, values: &mut Values) {
-        values.set_real(&RECORD_END, self.motion.record_end());
-        values.set_real(&END_TIME, self.motion.end());
-        values.set_real(&PGA, self.pga);
-        values.set_real(&A_G, self.motion.at(self.clock.time()));
+        values.set_real(RECORD_END, self.motion.record_end());
+        values.set_real(END_TIME, self.motion.end());
+        values.set_real(PGA, self.pga);
+        values.set_real(A_G, self.motion.at(self.clock.time()));
     }
 
     fn do_step(

@@ -12,7 +12,7 @@ use srths_record::record::{BUILT_IN_RECORD, DEFAULT_RECORD_TEXT};
 use srths_record::{AccelUnit, Excitation, ExcitationSettings, Record, RecordFormat};
 use std::path::Path;
 
-const A_G: u32 = fmu_ground_motion::fmu::A_G.vr;
+const A_G: u32 = fmu_ground_motion::fmu::A_G.vr();
 
 /// An instance with `resources` as its folder and the parameters set, in initialisation mode.
 fn instance(

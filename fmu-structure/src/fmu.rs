@@ -28,7 +28,7 @@ pub const MODULUS_RANGE: Range = Range::Between(1e6, 1e13);
 pub const AREA_MOMENT_RANGE: Range = Range::Between(1e-12, 10.0);
 
 srths_fmi::variables! {
-    params StructureParams = StructureParams::NOMINAL;
+    params StructureParams;
     /// Beam length L_b (m).
     pub L_B => l_b = parameter("L_b", N.l_b, Some("m"), LENGTH_RANGE, "Beam length (bay width), m");
     /// Column length L_c (m).
@@ -114,13 +114,13 @@ impl Model for StructureFmu {
     fn calculate(&self, values: &mut Values) {
         let s = &self.structure;
         let (x, v) = (s.displacements(), s.velocities());
-        let a = s.accelerations(values.real(&A_G), values.real(&F));
+        let a = s.accelerations(values.real(A_G), values.real(F));
         let w = s.matrices().omega;
         for i in 0..3 {
-            values.set_real(&X[i], x[i]);
-            values.set_real(&V[i], v[i]);
-            values.set_real(&A[i], a[i]);
-            values.set_real(&OMEGA[i], w[i]);
+            values.set_real(X[i], x[i]);
+            values.set_real(V[i], v[i]);
+            values.set_real(A[i], a[i]);
+            values.set_real(OMEGA[i], w[i]);
         }
     }
 
@@ -135,7 +135,7 @@ impl Model for StructureFmu {
         h: f64,
         _msg: &mut Messages,
     ) -> Result<(), String> {
-        self.structure.step(values.real(&A_G), values.real(&F), h);
+        self.structure.step(values.real(A_G), values.real(F), h);
         let z = self.structure.state();
         match z.iter().position(|z| !z.is_finite()) {
             Some(i) => Err(format!(

@@ -11,7 +11,7 @@
 //! What a model provides, and what the layer does with it:
 //!
 //! * a **variable table** ([`Model::VARIABLES`]), declared once with [`srths_fmi::variables!`]:
-//!   one [`Variable`] per scalar, with its causality, unit, start value and physical range; its
+//!   one [`Variable`] per scalar (the model code holds a typed handle on it), with its causality, unit, start value and physical range; its
 //!   value reference is its position in the table, counted by the macro.
 //!   The model description is generated from it ([`srths_fmi::model_description`]); the layer
 //!   checks every value the environment sets against its type and range, so the model never
@@ -67,8 +67,10 @@ use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 
 // ---- The variable table ----------------------------------------------------------------------
 //
-// One line per variable, in `srths_fmi::variables!`: it defines a `const` per variable, so the
-// model reads and writes its values by name (`values.real(&T)`), never by a bare number; the
+// One line per variable, in `srths_fmi::variables!`: it defines a typed handle per variable
+// (`Real`, `Integer`, `Boolean` or `Str`, from the constructor), so the model reads and writes
+// its values by name (`values.real(T)`), never by a bare number, and reading a variable as
+// another type than its own does not compile; the
 // value references (the positions, in the order written); `VARIABLES`, the whole table; and,
 // from the `params` line and the `=> field` annotations, `Lag::from_values`. A bad table (two
 // variables with one name, a dependency on a name that is not an input, a start value out of
@@ -78,8 +80,9 @@ use srths_fmi::{Messages, Model, ModelInfo, Range, Values, Variable};
 // to users.
 
 srths_fmi::variables! {
-    // `from_values` starts from this value and reads every field named below.
-    params Lag = Lag { t: 1.0, k: 1.0, y: 0.0 };
+    // `Lag::from_values` fills every field of `Lag` from the parameter that names it
+    // (`=> field`): a field no parameter names, or a parameter naming no field, fails the build.
+    params Lag;
     /// Time constant T (s): a parameter, strictly positive (the layer rejects 0, negative and
     /// non-finite values when they are set).
     pub T => t = parameter("T", 1.0, Some("s"), Range::Positive, "Time constant, s");
@@ -144,9 +147,9 @@ impl Model for Lag {
 
     fn calculate(&self, values: &mut Values) {
         // Calculated parameters and outputs, for the current state and the current inputs.
-        values.set_real(&OMEGA_C, 1.0 / self.t);
-        values.set_real(&Y, self.y);
-        values.set_real(&DY, (self.k * values.real(&U) - self.y) / self.t);
+        values.set_real(OMEGA_C, 1.0 / self.t);
+        values.set_real(Y, self.y);
+        values.set_real(DY, (self.k * values.real(U) - self.y) / self.t);
     }
 
     fn do_step(
@@ -157,7 +160,7 @@ impl Model for Lag {
         _msg: &mut Messages,
     ) -> Result<(), String> {
         // The exact solution over the step for the held input (zero-order hold).
-        let target = self.k * values.real(&U);
+        let target = self.k * values.real(U);
         self.y = target + (self.y - target) * (-h / self.t).exp();
         // An Err here moves the instance to the FMI Error state with this message.
         if !self.y.is_finite() {

@@ -6,8 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 use srths_fmi::{
-    Causality, Initial, Kind, Messages, Model, ModelInfo, Range, Value, Values, Variability,
-    Variable,
+    Boolean, Causality, Initial, Integer, Kind, Messages, Model, ModelInfo, Range, Real, Str,
+    Values, Variability, Variable,
 };
 
 /// A String variable (the layer has no constructor for one; the fields are public).
@@ -58,65 +58,90 @@ const fn discrete_input(
     }
 }
 
-pub const TAU: Variable = Variable::parameter(
+pub const TAU: Real = Real::new(Variable::parameter(
     0,
     "tau",
     0.1,
     Some("s"),
     Range::Positive,
     "Time constant, s",
-);
-pub const K: Variable = Variable::parameter(
+));
+pub const K: Real = Real::new(Variable::parameter(
     1,
     "k",
     2.0,
     None,
     Range::Between(-10.0, 10.0),
     "Gain <&>\"' 100%",
-);
-pub const COUNT_START: Variable = Variable::integer_parameter(
+));
+pub const COUNT_START: Integer = Integer::new(Variable::integer_parameter(
     2,
     "count_start",
     5,
     Range::Between(0.0, 1000.0),
     "First value of the step counter",
-);
-pub const FROZEN: Variable =
-    Variable::boolean_parameter(3, "frozen", false, "The output stays at zero when true");
-pub const LABEL: Variable = string_var(
+));
+pub const FROZEN: Boolean = Boolean::new(Variable::boolean_parameter(
+    3,
+    "frozen",
+    false,
+    "The output stays at zero when true",
+));
+pub const LABEL: Str = Str::new(string_var(
     4,
     "label",
     Some("lag"),
     Causality::Parameter,
     "A label echoed in the output",
-);
-pub const POLE: Variable =
-    Variable::calculated_parameter(5, "pole", Some("1/s"), "The pole -1/tau, 1/s");
-pub const U: Variable = Variable::input(6, "u", 0.0, None, "Input, held over the step");
-pub const MODE: Variable = discrete_input(
+));
+pub const POLE: Real = Real::new(Variable::calculated_parameter(
+    5,
+    "pole",
+    Some("1/s"),
+    "The pole -1/tau, 1/s",
+));
+pub const U: Real = Real::new(Variable::input(
+    6,
+    "u",
+    0.0,
+    None,
+    "Input, held over the step",
+));
+pub const MODE: Integer = Integer::new(discrete_input(
     7,
     "mode",
     Kind::Integer(Some(0)),
     "0 normal, 1 the step fails, 2 the step panics",
-);
-pub const HOLD: Variable = discrete_input(
+));
+pub const HOLD: Boolean = Boolean::new(discrete_input(
     8,
     "hold",
     Kind::Boolean(Some(false)),
     "Hold the output over the step",
-);
-pub const TAG: Variable = string_var(
+));
+pub const TAG: Str = Str::new(string_var(
     9,
     "tag",
     Some("t0"),
     Causality::Input,
     "A tag echoed in the output",
-);
-pub const Y: Variable = Variable::output(10, "y", None, &[], "Lag output");
-pub const ERR: Variable = Variable::output(11, "err", None, &[6], "k u - y (direct feedthrough)");
-pub const STEPS: Variable = Variable::integer_output(12, "steps", "count_start + steps done");
-pub const SETTLED: Variable = Variable::boolean_output(13, "settled", "|k u - y| < 1e-3");
-pub const ECHO: Variable = string_var(14, "echo", None, Causality::Output, "label:tag");
+));
+pub const Y: Real = Real::new(Variable::output(10, "y", None, &[], "Lag output"));
+pub const ERR: Real = Real::new(Variable::output(
+    11,
+    "err",
+    None,
+    &[6],
+    "k u - y (direct feedthrough)",
+));
+pub const STEPS: Integer = Integer::new(Variable::integer_output(
+    12,
+    "steps",
+    "count_start + steps done",
+));
+pub const SETTLED: Boolean =
+    Boolean::new(Variable::boolean_output(13, "settled", "|k u - y| < 1e-3"));
+pub const ECHO: Str = Str::new(string_var(14, "echo", None, Causality::Output, "label:tag"));
 
 /// y' = (k u - y) / tau, advanced exactly over each step with u held.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -129,13 +154,6 @@ pub struct Lag {
     steps: i32,
 }
 
-fn string(values: &Values, var: &Variable) -> String {
-    match values.get(var) {
-        Value::String(s) => s,
-        other => panic!("{} is not a String: {other:?}", var.name),
-    }
-}
-
 impl Model for Lag {
     const INFO: ModelInfo = ModelInfo {
         model_name: "test.Lag",
@@ -146,52 +164,52 @@ impl Model for Lag {
         default_step: 0.0078125,
     };
     const VARIABLES: &'static [Variable] = &[
-        TAU,
-        K,
-        COUNT_START,
-        FROZEN,
-        LABEL,
-        POLE,
-        U,
-        MODE,
-        HOLD,
-        TAG,
-        Y,
-        ERR,
-        STEPS,
-        SETTLED,
-        ECHO,
+        *TAU.variable(),
+        *K.variable(),
+        *COUNT_START.variable(),
+        *FROZEN.variable(),
+        *LABEL.variable(),
+        *POLE.variable(),
+        *U.variable(),
+        *MODE.variable(),
+        *HOLD.variable(),
+        *TAG.variable(),
+        *Y.variable(),
+        *ERR.variable(),
+        *STEPS.variable(),
+        *SETTLED.variable(),
+        *ECHO.variable(),
     ];
 
     fn initialize(values: &Values, msg: &mut Messages) -> Result<Self, String> {
-        let (k, frozen) = (values.real(&K), values.boolean(&FROZEN));
+        let (k, frozen) = (values.real(K), values.boolean(FROZEN));
         if frozen && k == 0.0 {
             return Err("frozen = true needs k != 0 (nothing to freeze otherwise)".into());
         }
         msg.event("lag built");
         Ok(Lag {
-            tau: values.real(&TAU),
+            tau: values.real(TAU),
             k,
             frozen,
-            label: string(values, &LABEL),
+            label: values.string(LABEL).to_owned(),
             y: 0.0,
-            steps: values.integer(&COUNT_START),
+            steps: values.integer(COUNT_START),
         })
     }
 
     fn calculate(&self, values: &mut Values) {
-        let u = values.real(&U);
-        values.set_real(&POLE, -1.0 / self.tau);
-        values.set_real(&Y, self.y);
-        values.set_real(&ERR, self.k * u - self.y);
-        values.set_integer(&STEPS, self.steps);
-        values.set_boolean(&SETTLED, (self.k * u - self.y).abs() < 1e-3);
-        let tag = string(values, &TAG);
+        let u = values.real(U);
+        values.set_real(POLE, -1.0 / self.tau);
+        values.set_real(Y, self.y);
+        values.set_real(ERR, self.k * u - self.y);
+        values.set_integer(STEPS, self.steps);
+        values.set_boolean(SETTLED, (self.k * u - self.y).abs() < 1e-3);
+        let tag = values.string(TAG).to_owned();
         if tag == "panic" {
             panic!("tag 'panic' requests a panic while computing the outputs");
         }
         let echo = format!("{}:{}", self.label, tag);
-        values.set_string(&ECHO, &echo);
+        values.set_string(ECHO, &echo);
     }
 
     fn do_step(
@@ -201,16 +219,16 @@ impl Model for Lag {
         h: f64,
         msg: &mut Messages,
     ) -> Result<(), String> {
-        match values.integer(&MODE) {
+        match values.integer(MODE) {
             1 => return Err("mode 1 requests a model failure".into()),
             2 => panic!("mode 2 requests a panic"),
             _ => {}
         }
-        let u = values.real(&U);
+        let u = values.real(U);
         if u.abs() > 100.0 {
             msg.warning(format!("|u| = {u} exceeds 100"));
         }
-        if !self.frozen && !values.boolean(&HOLD) {
+        if !self.frozen && !values.boolean(HOLD) {
             let target = self.k * u;
             self.y = target + (self.y - target) * (-h / self.tau).exp();
         }
@@ -254,7 +272,7 @@ impl Model for Counter {
     }
 
     fn calculate(&self, values: &mut Values) {
-        values.set_real(&Self::VARIABLES[1], self.n as f64);
+        values.set_real(Real::new(Self::VARIABLES[1]), self.n as f64);
     }
 
     /// One internal step per [`COUNTER_TICK`] of the communication step (as a sub-stepping
