@@ -6,7 +6,7 @@ use std::fmt::Write;
 
 use sha2::{Digest, Sha256};
 
-use crate::instance::LOG_CATEGORIES;
+use crate::core::LOG_CATEGORIES;
 use crate::model::Model;
 use crate::units;
 use crate::variable::{Causality, Initial, Kind, Variability};

@@ -4,7 +4,9 @@
 //! `depends_on` by name, the table, its compile-time check and the parameter struct's
 //! `from_values`) and implements the safe [`Model`] trait (its variable table, initialise, calculate
 //! outputs, do a step; its state is serde-serialisable); this crate owns everything else: the
-//! instances, the FMI 2.0 state machine ([`instance`]), the C API with its pointer checks and
+//! instances (their values, checks and model life cycle in the version-neutral [`core`], the FMI
+//! 2.0 state machine and its call rules in [`instance`], the FMU-state bytes in
+//! [`state_codec`]), the C API with its pointer checks and
 //! panic barrier ([`abi`]), and the model description generated from the variable table
 //! ([`description`]). A model crate stays a plain Rust library; a thin `cdylib` crate per FMU
 //! calls [`export_fmu!`] to emit the 34 C symbols, so the master can link all models at once.
@@ -17,11 +19,13 @@
 #![deny(missing_docs)]
 
 pub mod abi;
+pub mod core;
 pub mod declare;
 pub mod description;
 pub mod instance;
 pub mod model;
 pub mod resources;
+pub mod state_codec;
 pub mod units;
 pub mod values;
 pub mod variable;

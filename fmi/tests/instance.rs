@@ -165,3 +165,50 @@ fn a_step_beyond_the_internal_step_cap_is_refused_and_changes_nothing() {
     // The models of the workspace state the cap in seconds of model time in their docs.
     assert_eq!(cap, 256.0);
 }
+
+/// FMI 2.0, section 4.2.4: fmi2GetRealStatus is not allowed in the error state (the layer
+/// answered fmi2LastSuccessfulTime there before its rules became one table checked against
+/// the standard's).
+#[test]
+fn the_step_status_is_refused_in_the_error_state() {
+    let mut i = lag();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.01).unwrap();
+    assert_eq!(i.last_successful_time(), Ok(0.01));
+    i.set_integer(&[common::MODE.vr], &[1]).unwrap();
+    i.do_step(0.01, 0.01).unwrap_err();
+    assert_eq!(i.phase(), Phase::Error);
+    let e = i.last_successful_time().unwrap_err();
+    assert_eq!(
+        e.message,
+        "fmi2GetRealStatus: illegal call in state Error (allowed in: StepComplete, Terminated)"
+    );
+}
+
+/// The eighth byte of a state is its format version: a state of another version is refused,
+/// naming both, even with a valid checksum; the instance is unchanged.
+#[test]
+fn a_state_of_another_format_version_is_refused_naming_both_versions() {
+    use sha2::{Digest, Sha256};
+    let mut i = lag();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    let mut bytes = i.serialize_state().unwrap();
+    assert_eq!(
+        &bytes[..8],
+        b"srthsFS\x01",
+        "version 1, the layout of every earlier build"
+    );
+    i.do_step(0.0, 0.01).unwrap();
+    bytes[7] = 2;
+    let end = bytes.len() - 32;
+    let check = Sha256::digest(&bytes[..end]);
+    bytes[end..].copy_from_slice(&check);
+    let want = "rejected FMU state: state format version 2, this FMU reads version 1";
+    let e = i.deserialize_state(&bytes).unwrap_err();
+    assert_eq!(e.message, format!("fmi2SetFMUstate: {want}"));
+    let e = i.check_state(&bytes).unwrap_err();
+    assert_eq!(e.message, format!("fmi2DeSerializeFMUstate: {want}"));
+    assert_eq!((i.phase(), i.time()), (Phase::StepComplete, 0.01));
+}
