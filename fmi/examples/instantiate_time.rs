@@ -1,17 +1,18 @@
-//! How long `Instance::new` (the checks of fmi2Instantiate) takes, next to what regenerating
-//! the model description for the GUID costs (every instantiation did that before the GUID was
-//! computed once per model type).
+//! How long `Instance::new` (the checks of fmi2Instantiate) takes, next to the work it did on
+//! every call before the table check and the GUID were made once per model type: checking the
+//! variable table and regenerating the model description to hash it into the GUID.
 //!
-//! `cargo run --release -p srths-fmi --example instantiate_time` prints the mean time per
-//! instantiation (ns) of the layer's test model (a first-order lag, `tests/common`), the mean
-//! time of one `guid::<M>()` (the XML generation and its hash), and their ratio. Run it on two
-//! commits to compare them: the first line is the figure to set side by side.
+//! `cargo run --release -p srths-fmi --example instantiate_time` prints, for the layer's test
+//! model (a first-order lag, `tests/common`), the mean time per instantiation (ns), the mean
+//! time of that former per-call work, and the ratio (former work + instantiation) /
+//! instantiation. Run on two commits, the first line compares them directly.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use common::Lag;
-use srths_fmi::{Instance, guid};
+use srths_fmi::variable::check_table;
+use srths_fmi::{Instance, Model, guid};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -36,13 +37,14 @@ fn main() {
         let i = Instance::<Lag>::new("lag", black_box(&g), true, false).expect("instantiate");
         black_box(i);
     });
-    let regenerate = mean_ns(n, || {
+    let former = mean_ns(n, || {
+        black_box(check_table(black_box(Lag::VARIABLES))).expect("a good table");
         black_box(guid::<Lag>());
     });
     println!("Instance::new: {instantiate:.0} ns per instantiation");
-    println!("guid::<M>() (XML generation and hash): {regenerate:.0} ns");
+    println!("its former per-call work (check_table, guid::<M>()): {former:.0} ns");
     println!(
-        "ratio guid::<M>() / Instance::new: {:.2}",
-        regenerate / instantiate
+        "ratio (former work + Instance::new) / Instance::new: {:.1}",
+        (former + instantiate) / instantiate
     );
 }
