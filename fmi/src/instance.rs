@@ -318,7 +318,7 @@ const _: () = {
 /// The phase of a new instance (the row of fmi2Instantiate).
 const START: Phase = match Call::Instantiate.rule().next {
     Next::To(p) => p,
-    _ => panic!("fmi2Instantiate leads to a phase"),
+    _ => panic!("the row of Call::Instantiate names no phase"),
 };
 
 impl Call {

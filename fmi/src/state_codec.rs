@@ -14,10 +14,11 @@
 //! | `32+n..64+n`   | SHA-256 of all the bytes before                              |
 //!
 //! The FMI 2.0 facade's snapshot is its state-machine state followed by the core's state
-//! ([`crate::core::State`]). Version 1 is the layout srths has always written (its 8-byte magic
-//! `srthsFS\x01` ended in what is now the version byte), so states saved by earlier builds are
-//! read as before; a state of any other version is refused with a message naming both
-//! versions. A change of the layout or of the snapshot's encoding takes a new version.
+//! (time, stop time, values, model and staleness flags). Version 1 is the layout srths has
+//! always written (its 8-byte magic `srthsFS\x01` ended in what is now the version byte), so
+//! states saved by earlier builds are read as before; a state of any other version is refused
+//! with a message naming both versions. A change of the layout or of the snapshot's encoding
+//! takes a new version.
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
