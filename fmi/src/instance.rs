@@ -1,8 +1,10 @@
 //! The FMI 2.0 Co-Simulation facade of an FMU instance: its state machine, whose rules are one
-//! table ([`RULES`], section 4.2.4 of the standard) that every call consults, and the names of
-//! its calls ([`Call`]). The values, their checks, the model's life cycle and the log are the
-//! version-neutral [`crate::core`]; the FMU-state bytes are [`crate::state_codec`]; the C ABI in
-//! [`crate::abi`] only converts pointers and statuses.
+//! table ([`RULES`], section 4.2.4 of the standard) that every method of [`Instance`] consults
+//! (the C ABI's own answers, such as the unsupported calls, can through
+//! [`Instance::check_call`]), and the names of its calls ([`Call`]). The values, their checks,
+//! the model's life cycle and the log are the version-neutral [`crate::core`]; the FMU-state
+//! bytes are [`crate::state_codec`]; the C ABI in [`crate::abi`] only converts pointers and
+//! statuses.
 //!
 //! Error policy: a call that is illegal in the current state, names an unknown value reference,
 //! has the wrong type, carries a value outside its range, or asks for a step longer than the
@@ -252,7 +254,9 @@ const STEPPED: &[Phase] = &[StepComplete, Terminated];
 /// [`Call`] in the standard's order. One deviation: fmi2FreeInstance is accepted in the Fatal
 /// state too (the standard allows no call after fmi2Fatal; freeing the memory is harmless).
 /// fmi2GetTypesPlatform, fmi2GetVersion and fmi2Instantiate have no instance to check; their
-/// rows record the standard's rule.
+/// rows record the standard's rule. The rows of the calls that [`crate::abi`] answers without a
+/// method of [`Instance`] (fmi2FreeInstance, the FMU-state handles and byte counts, the
+/// unsupported derivative and step-status calls) hold for [`Instance::check_call`].
 pub const RULES: [Rule; Call::ALL.len()] = [
     rule(Call::GetTypesPlatform, ALIVE, Next::Stay),
     rule(Call::GetVersion, ALIVE, Next::Stay),
