@@ -1,96 +1,52 @@
-//! The FMI 2.0 Co-Simulation C API, written once for every model. This is the only place in
-//! srths that touches C pointers. Each function converts its arguments, checks every pointer,
-//! runs the body under `catch_unwind` (a panic becomes fmi2Fatal with a logged message, never an
-//! unwind into the host), forwards the log to the host's logger with `%` escaped, and returns a
-//! plain integer status. The [`export_fmu!`](crate::export_fmu) macro emits the 34 exported
-//! symbols of an FMU as thin wrappers around the generic functions here.
+//! The FMI 2.0 Co-Simulation C API, written once for every model. Each function converts its
+//! arguments, checks every pointer, runs the body under `catch_unwind` (a panic becomes
+//! fmi2Fatal with a logged message, never an unwind into the host), forwards the log to the
+//! host's logger with `%` escaped, and returns a plain integer status. The
+//! [`export_fmu!`](crate::export_fmu) macro emits the 34 exported symbols of an FMU as thin
+//! wrappers around the generic functions here, each checked at compile time against its type in
+//! [`sys`] (the one declaration of the C signatures, shared with the importer and the ABI test
+//! host).
+//!
+//! Every unsafe operation is a primitive of the private `ffi` submodule, with its contract; the
+//! bodies here are safe code around them.
+//!
+//! # Safety
+//!
+//! The contract of every `unsafe fn` of this module (what FMI 2.0 requires of a host):
+//! - a component `c` is NULL, or a component returned by an fmi2Instantiate in this process (of
+//!   any FMU: a component of another srths FMU, or of another FMU of at least 16 bytes, is
+//!   refused with fmi2Error) that has not been freed, used by one call at a time;
+//! - an array argument is NULL or points at as many elements as its length argument says,
+//!   valid (and, for an output, writable and not aliased) for the duration of the call;
+//! - a string argument is NULL or NUL-terminated, valid for the call;
+//! - an fmi2FMUstate is NULL or a state returned by this FMU (or another srths FMU) and not yet
+//!   freed; a pointer to one is NULL or valid for reads and writes of one pointer;
+//! - the callbacks of fmi2Instantiate are NULL or a valid `fmi2CallbackFunctions` whose logger
+//!   may be called with its componentEnvironment while the instance lives.
 
-#![allow(clippy::missing_safety_doc)]
+mod ffi;
 
-use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
+use std::ffi::{CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use crate::instance::{Category, FmiError, Instance, LogRecord, Status};
+pub use srths_fmi_sys as sys;
+use sys::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
+    fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
+};
+
+use crate::capabilities::CAPABILITIES;
+use crate::instance::{Category, FmiError, Instance, LogRecord, Phase, Status};
 use crate::model::Model;
+use ffi::{Comp, HostLogger, c_str, slice, slice_mut};
 
+/// fmi2CallbackFunctions (the memory functions are never called,
+/// `canNotUseMemoryManagementFunctions="true"`; the logger is copied at instantiation).
+pub type CallbackFunctions = fmi2CallbackFunctions;
 /// fmi2Component.
-pub type Component = *mut c_void;
-/// fmi2Status as a C int.
-pub type CStatus = c_int;
-/// fmi2Boolean, a C int.
-pub type CBoolean = c_int;
-/// fmi2ValueReference.
-pub type ValueReference = c_uint;
+pub type Component = fmi2Component;
 /// fmi2FMUstate.
-pub type FmuState = *mut c_void;
-/// The host's variadic logger, fmi2CallbackLogger.
-pub type Logger = Option<
-    unsafe extern "C" fn(*mut c_void, *const c_char, CStatus, *const c_char, *const c_char, ...),
->;
-
-/// fmi2CallbackFunctions. The memory functions are never called
-/// (`canNotUseMemoryManagementFunctions="true"`); the struct is copied at instantiation.
-#[repr(C)]
-#[derive(Clone, Copy)]
-pub struct CallbackFunctions {
-    /// fmi2CallbackLogger (may be NULL: then nothing is logged).
-    pub logger: Logger,
-    /// fmi2CallbackAllocateMemory (unused).
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    /// fmi2CallbackFreeMemory (unused).
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    /// fmi2StepFinished (unused: steps are synchronous).
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, CStatus)>,
-    /// fmi2ComponentEnvironment, passed back to the logger.
-    pub component_environment: *mut c_void,
-}
-
-const COMPONENT_MAGIC: u64 = 0x5352_5448_5346_4d55; // "SRTHSFMU"
-const STATE_HANDLE_MAGIC: u64 = 0x5352_5448_5353_5441; // "SRTHSSTA"
-const FMI2_CO_SIMULATION: c_int = 1;
-const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
-const FMI2_TERMINATED: c_int = 3;
-
-struct Comp<M: Model> {
-    magic: u64,
-    instance: Instance<M>,
-    logger: Logger,
-    env: *mut c_void,
-    name: CString,
-    strings: Vec<CString>,
-}
-
-struct StateHandle {
-    magic: u64,
-    bytes: Vec<u8>,
-}
-
-fn category_name(c: Category) -> &'static CStr {
-    match c {
-        Category::Events => c"logEvents",
-        Category::Warning => c"logStatusWarning",
-        Category::Error => c"logStatusError",
-        Category::Fatal => c"logStatusFatal",
-    }
-}
-
-/// Passes one message to the host's logger. The logger treats the message as a printf-like
-/// format, so `%` is escaped as `%%`; NUL bytes (impossible in a C string) become spaces.
-unsafe fn emit(logger: Logger, env: *mut c_void, name: &CStr, rec: &LogRecord) {
-    if let Some(log) = logger {
-        let text = rec.message.replace('%', "%%").replace('\0', " ");
-        let text = CString::new(text).expect("NUL bytes replaced");
-        unsafe {
-            log(
-                env,
-                name.as_ptr(),
-                rec.status as CStatus,
-                category_name(rec.category).as_ptr(),
-                text.as_ptr(),
-            )
-        };
-    }
-}
+pub type FmuState = fmi2FMUstate;
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
@@ -137,22 +93,18 @@ fn panicked<M: Model>(
     Status::Fatal
 }
 
-/// Runs `body` on a checked component: NULL or foreign pointers are refused, panics are caught,
-/// the log is flushed to the host. Returns the C status.
+/// Runs `body` on a checked component (`None`, for a NULL or foreign component, is refused with
+/// fmi2Error), catches panics, flushes the log to the host. Returns the C status.
 #[inline]
-unsafe fn with<M: Model>(
-    c: Component,
+fn call<M: Model>(
+    comp: Option<&mut Comp<M>>,
     function: &str,
     body: impl FnOnce(&mut Comp<M>) -> Result<Status, FmiError>,
-) -> CStatus {
-    if c.is_null() {
-        return Status::Error as CStatus;
-    }
-    let comp = unsafe { &mut *(c as *mut Comp<M>) };
-    if comp.magic != COMPONENT_MAGIC {
-        return Status::Error as CStatus;
-    }
-    let status = if comp.instance.phase() == crate::instance::Phase::Fatal {
+) -> fmi2Status {
+    let Some(comp) = comp else {
+        return Status::Error as fmi2Status;
+    };
+    let status = if comp.instance.phase() == Phase::Fatal {
         after_fatal(comp, function)
     } else {
         match catch_unwind(AssertUnwindSafe(|| body(&mut *comp))) {
@@ -161,102 +113,22 @@ unsafe fn with<M: Model>(
             Err(p) => panicked(comp, function, p),
         }
     };
-    if comp.instance.has_log() {
-        flush_log(comp);
-    }
-    status as CStatus
-}
-
-/// Passes the collected messages to the host's logger.
-#[cold]
-fn flush_log<M: Model>(comp: &mut Comp<M>) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        for rec in comp.instance.take_log() {
-            // SAFETY: logger and env are the host's, checked at instantiation.
-            unsafe { emit(comp.logger, comp.env, &comp.name, &rec) };
-        }
-    }));
-}
-
-#[cold]
-fn null_argument(function: &str, what: &str) -> FmiError {
-    FmiError::error(format!("{function}: {what} is NULL"))
-}
-
-/// Checks that a C array of `n` elements of `T` at `p` can be a Rust slice: not NULL, aligned
-/// for `T`, and at most `isize::MAX` bytes in all (a longer "array" cannot exist in the host's
-/// memory, and forming a slice of it would be undefined behaviour). The error names the argument
-/// and the length.
-fn check_array<T>(p: *const T, n: usize, what: &str, function: &str) -> Result<(), FmiError> {
-    if p.is_null() {
-        return Err(null_argument(function, what));
-    }
-    if !p.is_aligned() {
-        return Err(misaligned(function, what, std::mem::align_of::<T>()));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(too_long(function, what, n, std::mem::size_of::<T>()));
-    }
-    Ok(())
-}
-
-#[cold]
-fn misaligned(function: &str, what: &str, align: usize) -> FmiError {
-    FmiError::error(format!(
-        "{function}: {what} is not aligned to {align} bytes, as its C type requires"
-    ))
-}
-
-#[cold]
-fn too_long(function: &str, what: &str, n: usize, size: usize) -> FmiError {
-    FmiError::error(format!(
-        "{function}: {what} cannot hold {n} elements of {size} bytes (more than isize::MAX bytes in all)"
-    ))
-}
-
-/// A slice from a C array; `n == 0` gives an empty slice whatever the pointer; otherwise the
-/// array must pass [`check_array`].
-unsafe fn slice<'a, T>(
-    p: *const T,
-    n: usize,
-    what: &str,
-    function: &str,
-) -> Result<&'a [T], FmiError> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    check_array(p, n, what, function)?;
-    // SAFETY: p is non-NULL and aligned, n elements are at most isize::MAX bytes, and the host
-    // promises (FMI 2.0) that p points at n valid elements for the duration of the call.
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-/// The mutable form of [`slice`].
-unsafe fn slice_mut<'a, T>(
-    p: *mut T,
-    n: usize,
-    what: &str,
-    function: &str,
-) -> Result<&'a mut [T], FmiError> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    check_array(p, n, what, function)?;
-    // SAFETY: as in `slice`; the host's array is not aliased during the call.
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-unsafe fn c_str<'a>(p: *const c_char, what: &str, function: &str) -> Result<&'a str, FmiError> {
-    if p.is_null() {
-        return Err(null_argument(function, what));
-    }
-    unsafe { CStr::from_ptr(p) }
-        .to_str()
-        .map_err(|_| FmiError::error(format!("{function}: {what} is not valid UTF-8")))
+    // A panic in the host's logger must not unwind into the host either.
+    let _ = catch_unwind(AssertUnwindSafe(|| comp.flush_log()));
+    status as fmi2Status
 }
 
 fn ok(r: Result<(), FmiError>) -> Result<Status, FmiError> {
     r.map(|()| Status::Ok)
+}
+
+/// The answer of a function the capability flags say is not provided: fmi2Error naming the flag.
+#[cold]
+fn not_supported(function: &str, flag: &str) -> Result<Status, FmiError> {
+    Err(FmiError::error(format!(
+        "{function}: not supported ({})",
+        CAPABILITIES.xml_attribute(flag)
+    )))
 }
 
 /// fmi2GetTypesPlatform.
@@ -271,482 +143,448 @@ pub fn get_version() -> *const c_char {
 
 /// fmi2Instantiate. Returns NULL (after logging the reason, if a logger was given) when the
 /// arguments are unusable: NULL callbacks, NULL or empty name, wrong type, wrong GUID.
+///
+/// # Safety
+/// The [module's contract](self#safety) for the strings and `functions`.
 pub unsafe fn instantiate<M: Model>(
-    instance_name: *const c_char,
-    fmu_type: c_int,
-    guid: *const c_char,
-    resource_location: *const c_char,
-    functions: *const CallbackFunctions,
-    _visible: CBoolean,
-    logging_on: CBoolean,
-) -> Component {
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    const F: &str = "fmi2Instantiate";
     let result = catch_unwind(AssertUnwindSafe(|| {
-        if functions.is_null() {
+        // SAFETY: functions is as the contract requires.
+        let Some(logger) = (unsafe { HostLogger::from_callbacks(functions) }) else {
             return std::ptr::null_mut();
-        }
-        let functions = unsafe { *functions };
-        let fail = |name: &CStr, message: String| {
+        };
+        let fail = |name: &std::ffi::CStr, message: String| {
             let rec = LogRecord {
                 status: Status::Error,
                 category: Category::Error,
                 message,
             };
-            unsafe {
-                emit(
-                    functions.logger,
-                    functions.component_environment,
-                    name,
-                    &rec,
-                )
-            };
+            logger.emit(name, &rec);
             std::ptr::null_mut()
         };
-        let f = "fmi2Instantiate";
-        let name = match unsafe { c_str(instance_name, "instanceName", f) } {
+        // SAFETY: the strings are NULL or NUL-terminated for the call (the contract).
+        let (name, guid, resources) = unsafe {
+            (
+                c_str(instance_name, "instanceName", F),
+                c_str(guid, "fmuGUID", F),
+                c_str(resource_location, "fmuResourceLocation", F),
+            )
+        };
+        let name = match name {
             Ok(n) => n,
             Err(e) => return fail(c"", e.message),
         };
         let name_c = CString::new(name).expect("came from a C string");
-        let guid = match unsafe { c_str(guid, "fmuGUID", f) } {
+        let guid = match guid {
             Ok(g) => g,
             Err(e) => return fail(&name_c, e.message),
         };
-        let mut instance =
-            match Instance::<M>::new(name, guid, fmu_type == FMI2_CO_SIMULATION, logging_on != 0) {
-                Ok(i) => i,
-                Err(e) => return fail(&name_c, format!("{f}: {e}")),
-            };
+        let co_simulation = fmu_type == sys::fmi2CoSimulation;
+        let mut instance = match Instance::<M>::new(name, guid, co_simulation, logging_on != 0) {
+            Ok(i) => i,
+            Err(e) => return fail(&name_c, format!("{F}: {e}")),
+        };
         // The model gets the folder as a path (Model::initialize_with_resources).
-        let resources =
-            unsafe { c_str(resource_location, "fmuResourceLocation", f) }.unwrap_or("(none)");
+        let resources = resources.unwrap_or("(none)");
         instance.set_resources(crate::resources::resource_dir(resources));
         let msg = format!(
             "instantiated {} (resources at {resources})",
             M::INFO.model_name
         );
         instance.log(Status::Ok, Category::Events, msg);
-        let mut comp = Box::new(Comp {
-            magic: COMPONENT_MAGIC,
-            instance,
-            logger: functions.logger,
-            env: functions.component_environment,
-            name: name_c,
-            strings: Vec::new(),
-        });
-        for rec in comp.instance.take_log() {
-            unsafe { emit(comp.logger, comp.env, &comp.name, &rec) };
-        }
-        Box::into_raw(comp) as Component
+        let mut comp = Comp::new(instance, logger, name_c);
+        comp.flush_log();
+        Comp::into_raw(comp)
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// fmi2FreeInstance.
-pub unsafe fn free_instance<M: Model>(c: Component) {
-    if c.is_null() {
-        return;
-    }
-    let comp = c as *mut Comp<M>;
-    if unsafe { (*comp).magic } != COMPONENT_MAGIC {
-        return;
-    }
-    unsafe { (*comp).magic = 0 };
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(comp) })));
+/// fmi2FreeInstance (a NULL or foreign component is ignored).
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`; the host does not use `c` again.
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: c is as the contract requires, and is given up.
+        unsafe { Comp::<M>::free_raw(c) }
+    }));
 }
 
 /// fmi2SetDebugLogging.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` and `categories` (`n` strings).
 pub unsafe fn set_debug_logging<M: Model>(
-    c: Component,
-    logging_on: CBoolean,
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
     n: usize,
-    categories: *const *const c_char,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetDebugLogging", |comp| {
-            let f = "fmi2SetDebugLogging";
-            let ptrs = slice(categories, n, "categories", f)?;
-            let names = ptrs
+    categories: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetDebugLogging";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        // SAFETY: categories holds n strings, each NULL or NUL-terminated (the contract).
+        let names = unsafe {
+            slice(categories, n, "categories", F)?
                 .iter()
-                .map(|&p| c_str(p, "a category name", f))
-                .collect::<Result<Vec<_>, _>>()?;
-            ok(comp.instance.set_debug_logging(logging_on != 0, &names))
-        })
-    }
+                .map(|&p| c_str(p, "a category name", F))
+                .collect::<Result<Vec<_>, _>>()?
+        };
+        ok(comp.instance.set_debug_logging(logging_on != 0, &names))
+    })
 }
 
 /// fmi2SetupExperiment (the tolerance is not used: the integrators are fixed-step).
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`.
 pub unsafe fn setup_experiment<M: Model>(
-    c: Component,
-    _tolerance_defined: CBoolean,
-    _tolerance: f64,
-    start_time: f64,
-    stop_time_defined: CBoolean,
-    stop_time: f64,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetupExperiment", |comp| {
-            ok(comp
-                .instance
-                .setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time)))
-        })
-    }
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, "fmi2SetupExperiment", |comp| {
+        let stop = (stop_time_defined != 0).then_some(stop_time);
+        ok(comp.instance.setup_experiment(start_time, stop))
+    })
 }
 
-/// fmi2EnterInitializationMode.
-pub unsafe fn enter_initialization_mode<M: Model>(c: Component) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2EnterInitializationMode", |comp| {
-            ok(comp.instance.enter_initialization_mode())
-        })
-    }
+/// Declares the generic functions that take only a component and call one method of the
+/// instance.
+macro_rules! component_only {
+    ($($(#[$doc:meta])* $rust:ident => $c:literal, $method:ident;)*) => {$(
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// The [module's contract](self#safety) for `c`.
+        pub unsafe fn $rust<M: Model>(c: fmi2Component) -> fmi2Status {
+            // SAFETY: c is as the contract requires.
+            let comp = unsafe { Comp::<M>::from_raw(c) };
+            call(comp, $c, |comp| ok(comp.instance.$method()))
+        }
+    )*};
 }
 
-/// fmi2ExitInitializationMode.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Component) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2ExitInitializationMode", |comp| {
-            ok(comp.instance.exit_initialization_mode())
-        })
-    }
+component_only! {
+    /// fmi2EnterInitializationMode.
+    enter_initialization_mode => "fmi2EnterInitializationMode", enter_initialization_mode;
+    /// fmi2ExitInitializationMode.
+    exit_initialization_mode => "fmi2ExitInitializationMode", exit_initialization_mode;
+    /// fmi2Terminate.
+    terminate => "fmi2Terminate", terminate;
+    /// fmi2Reset.
+    reset => "fmi2Reset", reset;
 }
 
-/// fmi2Terminate.
-pub unsafe fn terminate<M: Model>(c: Component) -> CStatus {
-    unsafe { with::<M>(c, "fmi2Terminate", |comp| ok(comp.instance.terminate())) }
+/// Declares the generic getters and setters of one type: the value references and values are
+/// arrays of `n` elements; `$get`/`$set` are the instance's methods.
+macro_rules! get_set {
+    ($($(#[$gdoc:meta])* $getter:ident => $gname:literal, $get:ident;
+       $(#[$sdoc:meta])* $setter:ident => $sname:literal, $set:ident; $t:ty;)*) => {$(
+        $(#[$gdoc])*
+        ///
+        /// # Safety
+        /// The [module's contract](self#safety) for `c`, `vr` and `value` (`n` elements each).
+        pub unsafe fn $getter<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            n: usize,
+            value: *mut $t,
+        ) -> fmi2Status {
+            const F: &str = $gname;
+            // SAFETY: c is as the contract requires.
+            let comp = unsafe { Comp::<M>::from_raw(c) };
+            call(comp, F, |comp| {
+                // SAFETY: vr and value hold n elements each, value writable (the contract).
+                let (vrs, out) = unsafe { (slice(vr, n, "vr", F)?, slice_mut(value, n, "value", F)?) };
+                ok(comp.instance.$get(vrs, out))
+            })
+        }
+
+        $(#[$sdoc])*
+        ///
+        /// # Safety
+        /// The [module's contract](self#safety) for `c`, `vr` and `value` (`n` elements each).
+        pub unsafe fn $setter<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            n: usize,
+            value: *const $t,
+        ) -> fmi2Status {
+            const F: &str = $sname;
+            // SAFETY: c is as the contract requires.
+            let comp = unsafe { Comp::<M>::from_raw(c) };
+            call(comp, F, |comp| {
+                // SAFETY: vr and value hold n elements each (the contract).
+                let (vrs, values) = unsafe { (slice(vr, n, "vr", F)?, slice(value, n, "value", F)?) };
+                ok(comp.instance.$set(vrs, values))
+            })
+        }
+    )*};
 }
 
-/// fmi2Reset.
-pub unsafe fn reset<M: Model>(c: Component) -> CStatus {
-    unsafe { with::<M>(c, "fmi2Reset", |comp| ok(comp.instance.reset())) }
-}
-
-/// fmi2GetReal.
-pub unsafe fn get_real<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *mut f64,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetReal", |comp| {
-            let f = "fmi2GetReal";
-            let vrs = slice(vr, n, "vr", f)?;
-            let out = slice_mut(value, n, "value", f)?;
-            ok(comp.instance.get_real(vrs, out))
-        })
-    }
-}
-
-/// fmi2GetInteger.
-pub unsafe fn get_integer<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *mut c_int,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetInteger", |comp| {
-            let f = "fmi2GetInteger";
-            let vrs = slice(vr, n, "vr", f)?;
-            let out = slice_mut(value, n, "value", f)?;
-            ok(comp.instance.get_integer(vrs, out))
-        })
-    }
-}
-
-/// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
-pub unsafe fn get_boolean<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *mut CBoolean,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetBoolean", |comp| {
-            let f = "fmi2GetBoolean";
-            let vrs = slice(vr, n, "vr", f)?;
-            let out = slice_mut(value, n, "value", f)?;
-            ok(comp.instance.get_boolean(vrs, out))
-        })
-    }
+get_set! {
+    /// fmi2GetReal.
+    get_real => "fmi2GetReal", get_real;
+    /// fmi2SetReal.
+    set_real => "fmi2SetReal", set_real; fmi2Real;
+    /// fmi2GetInteger.
+    get_integer => "fmi2GetInteger", get_integer;
+    /// fmi2SetInteger.
+    set_integer => "fmi2SetInteger", set_integer; fmi2Integer;
+    /// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
+    get_boolean => "fmi2GetBoolean", get_boolean;
+    /// fmi2SetBoolean (any non-zero value is fmi2True).
+    set_boolean => "fmi2SetBoolean", set_boolean; fmi2Boolean;
 }
 
 /// fmi2GetString: the returned pointers stay valid until the next fmi2GetString on this instance.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`, `vr` and `value` (`n` elements each).
 pub unsafe fn get_string<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut *const c_char,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetString", |comp| {
-            let f = "fmi2GetString";
-            let vrs = slice(vr, n, "vr", f)?;
-            let out = slice_mut(value, n, "value", f)?;
-            let mut s = vec![String::new(); n];
-            comp.instance.get_string(vrs, &mut s)?;
-            comp.strings = s
-                .into_iter()
-                .map(|x| CString::new(x.replace('\0', " ")).expect("no NUL"))
-                .collect();
-            for (o, x) in out.iter_mut().zip(&comp.strings) {
-                *o = x.as_ptr();
-            }
-            Ok(Status::Ok)
-        })
-    }
-}
-
-/// fmi2SetReal.
-pub unsafe fn set_real<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *const f64,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetReal", |comp| {
-            let f = "fmi2SetReal";
-            ok(comp
-                .instance
-                .set_real(slice(vr, n, "vr", f)?, slice(value, n, "value", f)?))
-        })
-    }
-}
-
-/// fmi2SetInteger.
-pub unsafe fn set_integer<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *const c_int,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetInteger", |comp| {
-            let f = "fmi2SetInteger";
-            ok(comp
-                .instance
-                .set_integer(slice(vr, n, "vr", f)?, slice(value, n, "value", f)?))
-        })
-    }
-}
-
-/// fmi2SetBoolean (any non-zero value is fmi2True).
-pub unsafe fn set_boolean<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *const CBoolean,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetBoolean", |comp| {
-            let f = "fmi2SetBoolean";
-            ok(comp
-                .instance
-                .set_boolean(slice(vr, n, "vr", f)?, slice(value, n, "value", f)?))
-        })
-    }
+    value: *mut fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2GetString";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        // SAFETY: vr and value hold n elements each, value writable (the contract).
+        let (vrs, out) = unsafe { (slice(vr, n, "vr", F)?, slice_mut(value, n, "value", F)?) };
+        let mut s = vec![String::new(); n];
+        comp.instance.get_string(vrs, &mut s)?;
+        comp.strings = s
+            .into_iter()
+            .map(|x| CString::new(x.replace('\0', " ")).expect("no NUL"))
+            .collect();
+        for (o, x) in out.iter_mut().zip(&comp.strings) {
+            *o = x.as_ptr();
+        }
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2SetString.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`, `vr` and `value` (`n` elements each, every
+/// string NUL-terminated).
 pub unsafe fn set_string<M: Model>(
-    c: Component,
-    vr: *const ValueReference,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *const *const c_char,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetString", |comp| {
-            let f = "fmi2SetString";
-            let ptrs = slice(value, n, "value", f)?;
-            let s = ptrs
+    value: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetString";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        // SAFETY: vr and value hold n elements each, every string NULL or NUL-terminated (the
+        // contract).
+        let (vrs, strings) = unsafe {
+            let strings = slice(value, n, "value", F)?
                 .iter()
-                .map(|&p| c_str(p, "a string value", f))
+                .map(|&p| c_str(p, "a string value", F))
                 .collect::<Result<Vec<_>, _>>()?;
-            ok(comp.instance.set_string(slice(vr, n, "vr", f)?, &s))
-        })
-    }
-}
-
-unsafe fn handle<'a>(state: FmuState, function: &str) -> Result<&'a mut StateHandle, FmiError> {
-    if state.is_null() {
-        return Err(FmiError::error(format!("{function}: FMUstate is NULL")));
-    }
-    let h = unsafe { &mut *(state as *mut StateHandle) };
-    if h.magic != STATE_HANDLE_MAGIC {
-        return Err(FmiError::error(format!(
-            "{function}: FMUstate is not a state of this FMU (or was freed)"
-        )));
-    }
-    Ok(h)
-}
-
-/// Stores `bytes` in `*state`, reusing the handle if `*state` already holds one.
-unsafe fn store(state: *mut FmuState, bytes: Vec<u8>, function: &str) -> Result<Status, FmiError> {
-    if state.is_null() {
-        return Err(FmiError::error(format!(
-            "{function}: the FMUstate argument is NULL"
-        )));
-    }
-    if unsafe { (*state).is_null() } {
-        let h = Box::new(StateHandle {
-            magic: STATE_HANDLE_MAGIC,
-            bytes,
-        });
-        unsafe { *state = Box::into_raw(h) as FmuState };
-    } else {
-        unsafe { handle(*state, function)? }.bytes = bytes;
-    }
-    Ok(Status::Ok)
+            (slice(vr, n, "vr", F)?, strings)
+        };
+        ok(comp.instance.set_string(vrs, &strings))
+    })
 }
 
 /// fmi2GetFMUstate: a snapshot of the whole instance (time, values, model, state machine).
-pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetFMUstate", |comp| {
-            let bytes = comp.instance.serialize_state()?;
-            store(state, bytes, "fmi2GetFMUstate")
-        })
-    }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` and `state`.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2GetFMUstate";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        let bytes = comp.instance.serialize_state()?;
+        // SAFETY: state is as the contract requires.
+        ok(unsafe { ffi::store_state(state, bytes, F) })
+    })
 }
 
 /// fmi2SetFMUstate.
-pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetFMUstate", |comp| {
-            let h = handle(state, "fmi2SetFMUstate")?;
-            ok(comp.instance.deserialize_state(&h.bytes))
-        })
-    }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` and `state`.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2SetFMUstate";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        // SAFETY: state is as the contract requires.
+        let handle = unsafe { ffi::state_handle(state, F) }?;
+        ok(comp.instance.deserialize_state(&handle.bytes))
+    })
 }
 
 /// fmi2FreeFMUstate (a NULL `*state` is accepted and does nothing).
-pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2FreeFMUstate", |_| {
-            let f = "fmi2FreeFMUstate";
-            if state.is_null() {
-                return Err(FmiError::error(format!(
-                    "{f}: the FMUstate argument is NULL"
-                )));
-            }
-            if (*state).is_null() {
-                return Ok(Status::Ok);
-            }
-            let h = handle(*state, f)?;
-            h.magic = 0;
-            drop(Box::from_raw(h as *mut StateHandle));
-            *state = std::ptr::null_mut();
-            Ok(Status::Ok)
-        })
-    }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` and `state`; the freed state is not used again.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2FreeFMUstate";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    // SAFETY: state is as the contract requires.
+    call(comp, F, |_| ok(unsafe { ffi::free_state(state, F) }))
 }
 
 /// fmi2SerializedFMUstateSize.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`, `state` and `size` (one element).
 pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: Component,
-    state: FmuState,
+    c: fmi2Component,
+    state: fmi2FMUstate,
     size: *mut usize,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SerializedFMUstateSize", |_| {
-            let f = "fmi2SerializedFMUstateSize";
-            let h = handle(state, f)?;
-            let out = slice_mut(size, 1, "size", f)?;
-            out[0] = h.bytes.len();
-            Ok(Status::Ok)
-        })
-    }
+) -> fmi2Status {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |_| {
+        // SAFETY: state and size (one writable element) are as the contract requires.
+        let (handle, out) =
+            unsafe { (ffi::state_handle(state, F)?, slice_mut(size, 1, "size", F)?) };
+        out[0] = handle.bytes.len();
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2SerializeFMUstate.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`, `state` and `bytes` (`size` elements).
 pub unsafe fn serialize_fmu_state<M: Model>(
-    c: Component,
-    state: FmuState,
-    bytes: *mut c_char,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
     size: usize,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SerializeFMUstate", |_| {
-            let f = "fmi2SerializeFMUstate";
-            let h = handle(state, f)?;
-            if size < h.bytes.len() {
-                return Err(FmiError::error(format!(
-                    "{f}: buffer of {size} bytes, the state needs {}",
-                    h.bytes.len()
-                )));
-            }
-            let out = slice_mut(bytes as *mut u8, h.bytes.len(), "serializedState", f)?;
-            out.copy_from_slice(&h.bytes);
-            Ok(Status::Ok)
-        })
-    }
+) -> fmi2Status {
+    const F: &str = "fmi2SerializeFMUstate";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |_| {
+        // SAFETY: state is as the contract requires.
+        let handle = unsafe { ffi::state_handle(state, F) }?;
+        let needed = handle.bytes.len();
+        if size < needed {
+            return Err(FmiError::error(format!(
+                "{F}: buffer of {size} bytes, the state needs {needed}"
+            )));
+        }
+        // SAFETY: bytes holds size >= needed writable bytes (the contract; c_char and u8 have
+        // the same layout).
+        let out = unsafe { slice_mut(bytes.cast::<u8>(), needed, "serializedState", F) }?;
+        out.copy_from_slice(&handle.bytes);
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2DeSerializeFMUstate: rejects corrupted or foreign byte strings.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`, `bytes` (`size` elements) and `state`.
 pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: Component,
-    bytes: *const c_char,
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
     size: usize,
-    state: *mut FmuState,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2DeSerializeFMUstate", |comp| {
-            let f = "fmi2DeSerializeFMUstate";
-            let data = slice(bytes as *const u8, size, "serializedState", f)?;
-            comp.instance.check_state(data)?;
-            store(state, data.to_vec(), f)
-        })
-    }
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        // SAFETY: bytes holds size bytes (the contract; c_char and u8 have the same layout).
+        let data = unsafe { slice(bytes.cast::<u8>(), size, "serializedState", F) }?;
+        comp.instance.check_state(data)?;
+        // SAFETY: state is as the contract requires.
+        ok(unsafe { ffi::store_state(state, data.to_vec(), F) })
+    })
 }
 
-/// fmi2GetDirectionalDerivative: not provided.
-pub unsafe fn get_directional_derivative<M: Model>(c: Component) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetDirectionalDerivative", |_| {
-            Err(FmiError::error(
-                "fmi2GetDirectionalDerivative: not supported (providesDirectionalDerivative=\"false\")",
-            ))
-        })
-    }
+// The functions below answer "not supported" because the capability flags say so; turning a
+// flag on without writing the function fails the build here.
+const _: () = assert!(!CAPABILITIES.provides_directional_derivative);
+const _: () = assert!(!CAPABILITIES.can_interpolate_inputs);
+const _: () = assert!(CAPABILITIES.max_output_derivative_order == 0);
+const _: () = assert!(!CAPABILITIES.can_run_asynchronuously);
+
+/// Declares the generic functions that only answer fmi2Error: `$flag` names the capability
+/// (see [`CAPABILITIES`]) that says the function is not provided.
+macro_rules! not_provided {
+    ($($(#[$doc:meta])* $rust:ident => $c:literal, $flag:literal;)*) => {$(
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// The [module's contract](self#safety) for `c`.
+        pub unsafe fn $rust<M: Model>(c: fmi2Component) -> fmi2Status {
+            // SAFETY: c is as the contract requires.
+            let comp = unsafe { Comp::<M>::from_raw(c) };
+            call(comp, $c, |_| not_supported($c, $flag))
+        }
+    )*};
 }
 
-/// fmi2SetRealInputDerivatives: not provided.
-pub unsafe fn set_real_input_derivatives<M: Model>(c: Component) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2SetRealInputDerivatives", |_| {
-            Err(FmiError::error(
-                "fmi2SetRealInputDerivatives: not supported (canInterpolateInputs=\"false\")",
-            ))
-        })
-    }
-}
-
-/// fmi2GetRealOutputDerivatives: not provided.
-pub unsafe fn get_real_output_derivatives<M: Model>(c: Component) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetRealOutputDerivatives", |_| {
-            Err(FmiError::error(
-                "fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder=\"0\")",
-            ))
-        })
-    }
+not_provided! {
+    /// fmi2GetDirectionalDerivative: not provided.
+    get_directional_derivative => "fmi2GetDirectionalDerivative", "providesDirectionalDerivative";
+    /// fmi2SetRealInputDerivatives: not provided.
+    set_real_input_derivatives => "fmi2SetRealInputDerivatives", "canInterpolateInputs";
+    /// fmi2GetRealOutputDerivatives: not provided.
+    get_real_output_derivatives => "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder";
 }
 
 /// fmi2DoStep.
-pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, _no_set_prior: CBoolean) -> CStatus {
-    unsafe { with::<M>(c, "fmi2DoStep", |comp| ok(comp.instance.do_step(t, h))) }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`.
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, "fmi2DoStep", |comp| ok(comp.instance.do_step(t, h)))
 }
 
 /// fmi2CancelStep: steps are synchronous, so there is never a step to cancel.
-pub unsafe fn cancel_step<M: Model>(c: Component) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2CancelStep", |_| {
-            Err(FmiError::error(
-                "fmi2CancelStep: no asynchronous step is pending (canRunAsynchronuously=\"false\")",
-            ))
-        })
-    }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c`.
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2CancelStep";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |_| {
+        Err(FmiError::error(format!(
+            "{F}: no asynchronous step is pending ({})",
+            CAPABILITIES.xml_attribute("canRunAsynchronuously")
+        )))
+    })
 }
 
 fn discard(function: &str) -> Result<Status, FmiError> {
@@ -757,332 +595,407 @@ fn discard(function: &str) -> Result<Status, FmiError> {
 }
 
 /// fmi2GetStatus: no status is available (steps never return fmi2Pending).
-pub unsafe fn get_status<M: Model>(c: Component, _kind: c_int, _value: *mut CStatus) -> CStatus {
-    unsafe { with::<M>(c, "fmi2GetStatus", |_| discard("fmi2GetStatus")) }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` (`value` is not used).
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2Status,
+) -> fmi2Status {
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, "fmi2GetStatus", |_| discard("fmi2GetStatus"))
 }
 
 /// fmi2GetRealStatus: answers fmi2LastSuccessfulTime.
-pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetRealStatus", |comp| {
-            if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                return discard("fmi2GetRealStatus");
-            }
-            let out = slice_mut(value, 1, "value", "fmi2GetRealStatus")?;
-            out[0] = comp.instance.last_successful_time()?;
-            Ok(Status::Ok)
-        })
-    }
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` and `value` (one element).
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetRealStatus";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |comp| {
+        if kind != sys::fmi2LastSuccessfulTime {
+            return discard(F);
+        }
+        // SAFETY: value is one writable element (the contract).
+        let out = unsafe { slice_mut(value, 1, "value", F) }?;
+        out[0] = comp.instance.last_successful_time()?;
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2GetIntegerStatus: no integer status is defined.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` (`value` is not used).
 pub unsafe fn get_integer_status<M: Model>(
-    c: Component,
-    _kind: c_int,
-    _value: *mut c_int,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetIntegerStatus", |_| {
-            discard("fmi2GetIntegerStatus")
-        })
-    }
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, "fmi2GetIntegerStatus", |_| {
+        discard("fmi2GetIntegerStatus")
+    })
 }
 
 /// fmi2GetBooleanStatus: answers fmi2Terminated (always false: the FMU never asks to stop).
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` and `value` (one element).
 pub unsafe fn get_boolean_status<M: Model>(
-    c: Component,
-    kind: c_int,
-    value: *mut CBoolean,
-) -> CStatus {
-    unsafe {
-        with::<M>(c, "fmi2GetBooleanStatus", |_| {
-            if kind != FMI2_TERMINATED {
-                return discard("fmi2GetBooleanStatus");
-            }
-            slice_mut(value, 1, "value", "fmi2GetBooleanStatus")?[0] = 0;
-            Ok(Status::Ok)
-        })
-    }
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2GetBooleanStatus";
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, F, |_| {
+        if kind != sys::fmi2Terminated {
+            return discard(F);
+        }
+        // SAFETY: value is one writable element (the contract).
+        unsafe { slice_mut(value, 1, "value", F) }?[0] = sys::fmi2False;
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2GetStringStatus: no string status is available.
+///
+/// # Safety
+/// The [module's contract](self#safety) for `c` (`value` is not used).
 pub unsafe fn get_string_status<M: Model>(
-    c: Component,
-    _kind: c_int,
-    _value: *mut *const c_char,
-) -> CStatus {
-    unsafe { with::<M>(c, "fmi2GetStringStatus", |_| discard("fmi2GetStringStatus")) }
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: c is as the contract requires.
+    let comp = unsafe { Comp::<M>::from_raw(c) };
+    call(comp, "fmi2GetStringStatus", |_| {
+        discard("fmi2GetStringStatus")
+    })
 }
 
 /// Emits the 34 FMI 2.0 Co-Simulation functions of a model (and no other symbol) from a
-/// `cdylib` crate: `srths_fmi::export_fmu!(my_crate::MyModel);`.
+/// `cdylib` crate: `srths_fmi::export_fmu!(my_crate::MyModel);`. Each export is checked at
+/// compile time against its type in [`sys`] ([`sys::fmi2_check_exports!`]): a signature that
+/// differs from fmi2FunctionTypes.h does not compile. Every export forwards its arguments to
+/// the generic function of [`crate::abi`], whose contract is the host's (FMI 2.0).
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
         const _: () = {
-            use ::std::ffi::{c_char, c_int, c_void};
-            use $crate::abi::{
-                self, CBoolean, CStatus, CallbackFunctions, Component, FmuState, ValueReference,
-            };
+            use $crate::abi::{self, sys::*};
             type M = $model;
 
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const fmi2Char {
                 abi::get_types_platform()
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+            pub extern "C" fn fmi2GetVersion() -> *const fmi2Char {
                 abi::get_version()
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: Component,
-                on: CBoolean,
+                c: fmi2Component,
+                on: fmi2Boolean,
                 n: usize,
-                cats: *const *const c_char,
-            ) -> CStatus {
+                cats: *const fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_debug_logging::<M>(c, on, n, cats) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
-                name: *const c_char,
-                ty: c_int,
-                guid: *const c_char,
-                res: *const c_char,
-                f: *const CallbackFunctions,
-                visible: CBoolean,
-                log: CBoolean,
-            ) -> Component {
+                name: fmi2String,
+                ty: fmi2Type,
+                guid: fmi2String,
+                res: fmi2String,
+                f: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                log: fmi2Boolean,
+            ) -> fmi2Component {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::instantiate::<M>(name, ty, guid, res, f, visible, log) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Component,
-                td: CBoolean,
-                tol: f64,
-                t0: f64,
-                sd: CBoolean,
-                t1: f64,
-            ) -> CStatus {
+                c: fmi2Component,
+                td: fmi2Boolean,
+                tol: fmi2Real,
+                t0: fmi2Real,
+                sd: fmi2Boolean,
+                t1: fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::setup_experiment::<M>(c, td, tol, t0, sd, t1) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> CStatus {
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::enter_initialization_mode::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> CStatus {
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::exit_initialization_mode::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> CStatus {
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::terminate::<M>(c) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Reset(c: Component) -> CStatus {
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::reset::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetReal(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut f64,
-            ) -> CStatus {
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut c_int,
-            ) -> CStatus {
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut CBoolean,
-            ) -> CStatus {
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut *const c_char,
-            ) -> CStatus {
+                v: *mut fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const f64,
-            ) -> CStatus {
+                v: *const fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const c_int,
-            ) -> CStatus {
+                v: *const fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const CBoolean,
-            ) -> CStatus {
+                v: *const fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
-                c: Component,
-                vr: *const ValueReference,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const *const c_char,
-            ) -> CStatus {
+                v: *const fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> CStatus {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: FmuState) -> CStatus {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> CStatus {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: Component,
-                s: FmuState,
+                c: fmi2Component,
+                s: fmi2FMUstate,
                 size: *mut usize,
-            ) -> CStatus {
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: Component,
-                s: FmuState,
-                b: *mut c_char,
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                b: *mut fmi2Byte,
                 size: usize,
-            ) -> CStatus {
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::serialize_fmu_state::<M>(c, s, b, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: Component,
-                b: *const c_char,
+                c: fmi2Component,
+                b: *const fmi2Byte,
                 size: usize,
-                s: *mut FmuState,
-            ) -> CStatus {
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::deserialize_fmu_state::<M>(c, b, size, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: Component,
-                _u: *const ValueReference,
+                c: fmi2Component,
+                _u: *const fmi2ValueReference,
                 _nu: usize,
-                _z: *const ValueReference,
+                _z: *const fmi2ValueReference,
                 _nz: usize,
-                _dv: *const f64,
-                _dz: *mut f64,
-            ) -> CStatus {
+                _dv: *const fmi2Real,
+                _dz: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_directional_derivative::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: Component,
-                _vr: *const ValueReference,
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
                 _n: usize,
-                _order: *const c_int,
-                _v: *const f64,
-            ) -> CStatus {
+                _order: *const fmi2Integer,
+                _v: *const fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::set_real_input_derivatives::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: Component,
-                _vr: *const ValueReference,
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
                 _n: usize,
-                _order: *const c_int,
-                _v: *mut f64,
-            ) -> CStatus {
+                _order: *const fmi2Integer,
+                _v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_real_output_derivatives::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
-                c: Component,
-                t: f64,
-                h: f64,
-                no_prior: CBoolean,
-            ) -> CStatus {
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_prior: fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::do_step::<M>(c, t, h, no_prior) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> CStatus {
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(
-                c: Component,
-                k: c_int,
-                v: *mut CStatus,
-            ) -> CStatus {
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Status,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Component,
-                k: c_int,
-                v: *mut f64,
-            ) -> CStatus {
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_real_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: Component,
-                k: c_int,
-                v: *mut c_int,
-            ) -> CStatus {
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_integer_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: Component,
-                k: c_int,
-                v: *mut CBoolean,
-            ) -> CStatus {
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_boolean_status::<M>(c, k, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: Component,
-                k: c_int,
-                v: *mut *const c_char,
-            ) -> CStatus {
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: the host calls with the contract of `abi` (FMI 2.0).
                 unsafe { abi::get_string_status::<M>(c, k, v) }
             }
-            // Silence the unused import when a model exports no pointer-typed function.
-            const _: Option<*mut c_void> = None;
+
+            // Each of the 34 exports against its fmi2FunctionTypes.h type.
+            $crate::abi::sys::fmi2_check_exports!();
         };
     };
 }

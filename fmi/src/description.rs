@@ -50,8 +50,9 @@ fn body<M: Model>(guid: &str) -> String {
     );
     let _ = writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        esc(info.model_identifier)
+        r#"  <CoSimulation modelIdentifier="{}" {}/>"#,
+        esc(info.model_identifier),
+        crate::capabilities::CAPABILITIES.xml_attributes()
     );
     let mut used: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
     used.sort_unstable();

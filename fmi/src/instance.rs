@@ -22,15 +22,15 @@ use crate::variable::{Causality, Kind, Variable, check_table};
 #[repr(i32)]
 pub enum Status {
     /// fmi2OK.
-    Ok = 0,
+    Ok = srths_fmi_sys::fmi2OK,
     /// fmi2Warning.
-    Warning = 1,
+    Warning = srths_fmi_sys::fmi2Warning,
     /// fmi2Discard.
-    Discard = 2,
+    Discard = srths_fmi_sys::fmi2Discard,
     /// fmi2Error.
-    Error = 3,
+    Error = srths_fmi_sys::fmi2Error,
     /// fmi2Fatal.
-    Fatal = 4,
+    Fatal = srths_fmi_sys::fmi2Fatal,
 }
 
 /// The states of the FMI 2.0 Co-Simulation state machine that these FMUs can be in (they

@@ -15,8 +15,12 @@
 //! member `examples/minimal-fmu/` (crate `example-lag`).
 
 #![deny(missing_docs)]
+// Every unsafe operation sits in abi::ffi with a contract; each unsafe block says why it holds.
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod abi;
+pub mod capabilities;
 pub mod declare;
 pub mod description;
 pub mod instance;
