@@ -1,20 +1,27 @@
 /*
- * The variadic fmi2CallbackLogger of the srths importer.
+ * The variadic fmi2CallbackLogger of the srths importer and of the ABI test host (tests/abi).
  *
  * FMI 2.0 gives the FMU a printf-style logger: message is a format string followed by its
  * arguments. Rust cannot define C variadic functions on stable, so this shim formats the message
- * with vsnprintf and hands the finished text to a Rust function. The Rust function is not linked by
- * name: componentEnvironment points at a struct whose first member is that function pointer
- * (struct srths_log_env), so the shim works for any number of instances and libraries.
+ * with vsnprintf and hands both the format as received and the finished text to a Rust function
+ * (the importer logs the text; the test host also checks the escaping of `%` in the format). The
+ * Rust function is not linked by name: componentEnvironment points at a struct whose first member
+ * is that function pointer (struct srths_log_env), so the shim works for any number of instances
+ * and libraries.
+ *
+ * The sink gets format = NULL if the message is NULL, and formatted = NULL if the message is NULL
+ * or not a valid format; if the memory for a long message cannot be had, formatted is its first
+ * 1023 bytes.
  */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 typedef void (*srths_log_sink)(void *env, const char *instance_name, int status,
-                               const char *category, const char *message);
+                               const char *category, const char *format,
+                               const char *formatted);
 
-/* The head of the Rust per-instance environment (#[repr(C)] InstanceEnv). */
+/* The head of the Rust per-instance environment (#[repr(C)], first field a srths_log_sink). */
 struct srths_log_env {
     srths_log_sink sink;
 };
@@ -28,7 +35,7 @@ void srths_fmi2_logger(void *component_environment, const char *instance_name, i
         return;
     }
     if (message == NULL) {
-        env->sink(component_environment, instance_name, status, category, "");
+        env->sink(component_environment, instance_name, status, category, NULL, NULL);
         return;
     }
     char stack_buffer[1024];
@@ -37,23 +44,22 @@ void srths_fmi2_logger(void *component_environment, const char *instance_name, i
     int needed = vsnprintf(stack_buffer, sizeof stack_buffer, message, args);
     va_end(args);
     if (needed < 0) {
-        /* Invalid format: pass the raw format string rather than lose the message. */
-        env->sink(component_environment, instance_name, status, category, message);
+        env->sink(component_environment, instance_name, status, category, message, NULL);
         return;
     }
     if ((size_t)needed < sizeof stack_buffer) {
-        env->sink(component_environment, instance_name, status, category, stack_buffer);
+        env->sink(component_environment, instance_name, status, category, message, stack_buffer);
         return;
     }
     /* Long message: format again into a buffer of the exact size. */
     char *heap_buffer = (char *)malloc((size_t)needed + 1);
     if (heap_buffer == NULL) {
-        env->sink(component_environment, instance_name, status, category, stack_buffer);
+        env->sink(component_environment, instance_name, status, category, message, stack_buffer);
         return;
     }
     va_start(args, message);
     vsnprintf(heap_buffer, (size_t)needed + 1, message, args);
     va_end(args);
-    env->sink(component_environment, instance_name, status, category, heap_buffer);
+    env->sink(component_environment, instance_name, status, category, message, heap_buffer);
     free(heap_buffer);
 }

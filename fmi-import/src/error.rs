@@ -3,20 +3,22 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use srths_fmi_sys as sys;
+
 /// `fmi2Status`, the return code of most FMI 2.0 functions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
-    /// fmi2OK (0).
+    /// fmi2OK.
     Ok,
-    /// fmi2Warning (1): the call succeeded, something is worth a look.
+    /// fmi2Warning: the call succeeded, something is worth a look.
     Warning,
-    /// fmi2Discard (2): the call's result is not usable (e.g. a step the FMU could not finish).
+    /// fmi2Discard: the call's result is not usable (e.g. a step the FMU could not finish).
     Discard,
-    /// fmi2Error (3): the call failed; the instance may still be reset or freed.
+    /// fmi2Error: the call failed; the instance may still be reset or freed.
     Error,
-    /// fmi2Fatal (4), or a code outside the standard's: the FMU may not be called again.
+    /// fmi2Fatal, or a code outside the standard's: the FMU may not be called again.
     Fatal,
-    /// fmi2Pending (5): an asynchronous step is still running.
+    /// fmi2Pending: an asynchronous step is still running.
     Pending,
 }
 
@@ -24,11 +26,11 @@ impl Status {
     /// Decodes a C status; an out-of-range code is treated as `Fatal` (the FMU broke the ABI).
     pub fn from_raw(raw: i32) -> Status {
         match raw {
-            0 => Status::Ok,
-            1 => Status::Warning,
-            2 => Status::Discard,
-            3 => Status::Error,
-            5 => Status::Pending,
+            sys::fmi2OK => Status::Ok,
+            sys::fmi2Warning => Status::Warning,
+            sys::fmi2Discard => Status::Discard,
+            sys::fmi2Error => Status::Error,
+            sys::fmi2Pending => Status::Pending,
             _ => Status::Fatal,
         }
     }

@@ -38,7 +38,7 @@ pub use archive::{ArchiveLimits, MAX_ENTRIES, MAX_MODEL_DESCRIPTION_BYTES, MAX_U
 pub use error::{ImportError, LoggedMessages, Status};
 pub use fmu::{Fmu, UnpackedFmu};
 pub use instance::{FmuState, Instance, StatusKind};
-pub use logger::LOG_TARGET;
+pub use logger::{LOG_TARGET, LogSink, srths_fmi2_logger};
 pub use model_description::{
     BaseUnit, Causality, CoSimulation, DefaultExperiment, Initial, ModelDescription,
     ModelStructure, NamingConvention, Unit, Unknown, ValueReference, Variability, Variable,

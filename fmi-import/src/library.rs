@@ -7,7 +7,7 @@ use super::archive;
 use super::error::ImportError;
 use super::ffi;
 
-/// The 34 functions of FMI 2.0 Co-Simulation. Those an FMU may legitimately lack (because its
+/// The 34 functions of FMI 2.0 Co-Simulation (their types are `srths-fmi-sys`'s). Those an FMU may legitimately lack (because its
 /// capability flags say it does not support them) are `Option`s; calling one that is absent
 /// returns `ImportError::MissingSymbol`.
 pub struct Functions {
@@ -165,81 +165,55 @@ struct Resolver<'a> {
 }
 
 impl Resolver<'_> {
-    /// The raw address of `symbol`, or null.
-    fn address(&self, symbol: &'static str) -> *mut c_void {
-        let name = CString::new(symbol).expect("FMI symbol names have no NUL byte");
-        // SAFETY: handle is a live dlopen handle, name a valid C string.
-        unsafe { libc::dlsym(self.handle.0, name.as_ptr()) }
-    }
-
     fn missing(&self, symbol: &'static str) -> ImportError {
         missing_symbol(self.label, symbol, self.path)
     }
 
     fn resolve(&self) -> Result<Functions, ImportError> {
-        macro_rules! optional {
-            ($symbol:literal, $ty:ty) => {{
-                let address = self.address($symbol);
-                if address.is_null() {
-                    None
-                } else {
-                    // SAFETY: the FMI 2.0 standard fixes the C signature of this symbol to $ty.
-                    Some(unsafe { std::mem::transmute::<*mut c_void, $ty>(address) })
-                }
-            }};
-        }
+        // SAFETY: handle is a live dlopen handle and each name a valid C string; a conforming
+        // FMI 2.0 binary exports each of these names with the standard's signature (the one
+        // srths-fmi-sys declares), which is what `load` requires.
+        let s = unsafe { ffi::Fmi2Symbols::load(|name| libc::dlsym(self.handle.0, name.as_ptr())) };
         macro_rules! required {
-            ($symbol:literal, $ty:ty) => {
-                optional!($symbol, $ty).ok_or_else(|| self.missing($symbol))?
+            ($name:ident) => {
+                s.$name.ok_or_else(|| self.missing(stringify!($name)))?
             };
         }
         Ok(Functions {
-            get_types_platform: required!("fmi2GetTypesPlatform", ffi::GetTypesPlatform),
-            get_version: required!("fmi2GetVersion", ffi::GetVersion),
-            set_debug_logging: required!("fmi2SetDebugLogging", ffi::SetDebugLogging),
-            instantiate: required!("fmi2Instantiate", ffi::Instantiate),
-            free_instance: required!("fmi2FreeInstance", ffi::FreeInstance),
-            setup_experiment: required!("fmi2SetupExperiment", ffi::SetupExperiment),
-            enter_initialization_mode: required!("fmi2EnterInitializationMode", ffi::ComponentOnly),
-            exit_initialization_mode: required!("fmi2ExitInitializationMode", ffi::ComponentOnly),
-            terminate: required!("fmi2Terminate", ffi::ComponentOnly),
-            reset: required!("fmi2Reset", ffi::ComponentOnly),
-            get_real: required!("fmi2GetReal", ffi::GetReal),
-            get_integer: required!("fmi2GetInteger", ffi::GetInteger),
-            get_boolean: required!("fmi2GetBoolean", ffi::GetBoolean),
-            get_string: required!("fmi2GetString", ffi::GetString),
-            set_real: required!("fmi2SetReal", ffi::SetReal),
-            set_integer: required!("fmi2SetInteger", ffi::SetInteger),
-            set_boolean: required!("fmi2SetBoolean", ffi::SetBoolean),
-            set_string: required!("fmi2SetString", ffi::SetString),
-            do_step: required!("fmi2DoStep", ffi::DoStep),
-            get_fmu_state: optional!("fmi2GetFMUstate", ffi::GetFmuState),
-            set_fmu_state: optional!("fmi2SetFMUstate", ffi::SetFmuState),
-            free_fmu_state: optional!("fmi2FreeFMUstate", ffi::FreeFmuState),
-            serialized_fmu_state_size: optional!(
-                "fmi2SerializedFMUstateSize",
-                ffi::SerializedFmuStateSize
-            ),
-            serialize_fmu_state: optional!("fmi2SerializeFMUstate", ffi::SerializeFmuState),
-            de_serialize_fmu_state: optional!("fmi2DeSerializeFMUstate", ffi::DeSerializeFmuState),
-            get_directional_derivative: optional!(
-                "fmi2GetDirectionalDerivative",
-                ffi::GetDirectionalDerivative
-            ),
-            set_real_input_derivatives: optional!(
-                "fmi2SetRealInputDerivatives",
-                ffi::SetRealInputDerivatives
-            ),
-            get_real_output_derivatives: optional!(
-                "fmi2GetRealOutputDerivatives",
-                ffi::GetRealOutputDerivatives
-            ),
-            cancel_step: optional!("fmi2CancelStep", ffi::ComponentOnly),
-            get_status: optional!("fmi2GetStatus", ffi::GetStatus),
-            get_real_status: optional!("fmi2GetRealStatus", ffi::GetRealStatus),
-            get_integer_status: optional!("fmi2GetIntegerStatus", ffi::GetIntegerStatus),
-            get_boolean_status: optional!("fmi2GetBooleanStatus", ffi::GetBooleanStatus),
-            get_string_status: optional!("fmi2GetStringStatus", ffi::GetStringStatus),
+            get_types_platform: required!(fmi2GetTypesPlatform),
+            get_version: required!(fmi2GetVersion),
+            set_debug_logging: required!(fmi2SetDebugLogging),
+            instantiate: required!(fmi2Instantiate),
+            free_instance: required!(fmi2FreeInstance),
+            setup_experiment: required!(fmi2SetupExperiment),
+            enter_initialization_mode: required!(fmi2EnterInitializationMode),
+            exit_initialization_mode: required!(fmi2ExitInitializationMode),
+            terminate: required!(fmi2Terminate),
+            reset: required!(fmi2Reset),
+            get_real: required!(fmi2GetReal),
+            get_integer: required!(fmi2GetInteger),
+            get_boolean: required!(fmi2GetBoolean),
+            get_string: required!(fmi2GetString),
+            set_real: required!(fmi2SetReal),
+            set_integer: required!(fmi2SetInteger),
+            set_boolean: required!(fmi2SetBoolean),
+            set_string: required!(fmi2SetString),
+            do_step: required!(fmi2DoStep),
+            get_fmu_state: s.fmi2GetFMUstate,
+            set_fmu_state: s.fmi2SetFMUstate,
+            free_fmu_state: s.fmi2FreeFMUstate,
+            serialized_fmu_state_size: s.fmi2SerializedFMUstateSize,
+            serialize_fmu_state: s.fmi2SerializeFMUstate,
+            de_serialize_fmu_state: s.fmi2DeSerializeFMUstate,
+            get_directional_derivative: s.fmi2GetDirectionalDerivative,
+            set_real_input_derivatives: s.fmi2SetRealInputDerivatives,
+            get_real_output_derivatives: s.fmi2GetRealOutputDerivatives,
+            cancel_step: s.fmi2CancelStep,
+            get_status: s.fmi2GetStatus,
+            get_real_status: s.fmi2GetRealStatus,
+            get_integer_status: s.fmi2GetIntegerStatus,
+            get_boolean_status: s.fmi2GetBooleanStatus,
+            get_string_status: s.fmi2GetStringStatus,
         })
     }
 }

@@ -19,13 +19,21 @@ const RECENT_CAPACITY: usize = 16;
 /// The `log` target of every FMU message (filter with e.g. `RUST_LOG=srths::fmu=debug`).
 pub const LOG_TARGET: &str = "srths::fmu";
 
-type LogSink = extern "C" fn(
+/// The Rust function the C logger shim [`srths_fmi2_logger`] calls, as the first field of the
+/// `#[repr(C)]` struct its componentEnvironment points at: the environment, the instanceName,
+/// the status and the category as the FMU passed them, the message as received (a printf format;
+/// NULL if the FMU passed NULL), and the formatted text (NULL if the message was NULL or not a
+/// valid format).
+pub type LogSink = extern "C" fn(
     env: *mut c_void,
     instance_name: *const c_char,
     status: c_int,
     category: *const c_char,
-    message: *const c_char,
+    format: *const c_char,
+    formatted: *const c_char,
 );
+
+pub use crate::ffi::srths_fmi2_logger;
 
 /// Per-instance data the FMU's callbacks receive as `componentEnvironment`. Boxed by the
 /// instance so its address is fixed from fmi2Instantiate to fmi2FreeInstance.
@@ -90,13 +98,15 @@ fn level(status: Status) -> log::Level {
     }
 }
 
-/// Called by `srths_fmi2_logger` (C) with the already formatted message.
+/// Called by `srths_fmi2_logger` (C) with the message as received and as formatted; logs the
+/// formatted text, or the raw format if it could not be formatted.
 extern "C" fn log_sink(
     env: *mut c_void,
     instance_name: *const c_char,
     status: c_int,
     category: *const c_char,
-    message: *const c_char,
+    format: *const c_char,
+    formatted: *const c_char,
 ) {
     // A panic must not unwind into the FMU's C frames.
     let _ = std::panic::catch_unwind(|| {
@@ -108,7 +118,11 @@ extern "C" fn log_sink(
                 &*(env as *const InstanceEnv),
                 c_text(instance_name),
                 c_text(category),
-                c_text(message),
+                c_text(if formatted.is_null() {
+                    format
+                } else {
+                    formatted
+                }),
             )
         };
         let status = Status::from_raw(status);

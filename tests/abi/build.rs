@@ -1,15 +1,7 @@
-//! Compiles the test host's variadic fmi2CallbackLogger (`csrc/host_logger.c`) and generates,
-//! from the registry `fmus.toml`, `$OUT_DIR/fmus.rs` (the FMUs under test) and
+//! Generates, from the registry `fmus.toml`, `$OUT_DIR/fmus.rs` (the FMUs under test) and
 //! `$OUT_DIR/cases.rs` (their test cases, from `cases/<name>.rs`).
 
 fn main() {
-    println!("cargo:rerun-if-changed=csrc/host_logger.c");
-    cc::Build::new()
-        .file("csrc/host_logger.c")
-        .warnings(true)
-        .extra_warnings(true)
-        .compile("abi_host_logger");
-
     // Each registered FMU's case, tests/abi/cases/<name>.rs (a `Case` expression).
     let fmus = srths_registry::load_in_build_script();
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");

@@ -1,6 +1,6 @@
 //! The ABI test host of srths: loads a built FMU binary with `dlopen`/`dlsym` exactly as any
 //! FMI 2.0 host does (all 34 functions by name), logs through a real variadic C logger
-//! (`csrc/host_logger.c`, formatting with vsnprintf), reads the committed model description
+//! (the importer's `fmi-import/csrc/logger.c`, formatting with vsnprintf), reads the committed model description
 //! for the GUID and the value references (by name), and offers generic checks ([`checks`])
 //! that each FMU's test file runs with a few lines.
 

@@ -1,24 +1,16 @@
-//! The host's logger: the C shim in `csrc/host_logger.c` formats each message with vsnprintf
-//! and hands the format string as received and the formatted text to [`LogEnv`]'s sink, which
-//! records them per componentEnvironment.
+//! The host's logger: the importer's C shim (`srths_fmi_import::srths_fmi2_logger`, from
+//! `fmi-import/csrc/logger.c`) formats each message with vsnprintf and hands the format string
+//! as received and the formatted text to [`LogEnv`]'s sink, which records them per
+//! componentEnvironment.
 
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::sync::Mutex;
 
 use crate::ffi::Status;
 
-unsafe extern "C" {
-    /// The variadic fmi2CallbackLogger of the test host (C, see `csrc/host_logger.c`). Its
-    /// componentEnvironment must be a [`LogEnv`].
-    pub fn abi_host_fmi2_logger(
-        env: *mut c_void,
-        instance_name: *const c_char,
-        status: Status,
-        category: *const c_char,
-        message: *const c_char,
-        ...
-    );
-}
+/// The variadic fmi2CallbackLogger of the test host: the importer's C shim. Its
+/// componentEnvironment must be a [`LogEnv`].
+pub use srths_fmi_import::srths_fmi2_logger as abi_host_fmi2_logger;
 
 /// One message the FMU passed to the logger.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -42,21 +34,11 @@ impl LogRecord {
     }
 }
 
-type Sink = extern "C" fn(
-    *mut c_void,
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const c_char,
-    c_int,
-);
-
 /// The componentEnvironment of one instance: the sink the C shim calls (first member, as
-/// `struct abi_log_env` expects) and the records collected so far.
+/// the shim expects) and the records collected so far.
 #[repr(C)]
 pub struct LogEnv {
-    sink: Sink,
+    sink: srths_fmi_import::LogSink,
     records: Mutex<Vec<LogRecord>>,
 }
 
@@ -71,7 +53,6 @@ extern "C" fn sink(
     category: *const c_char,
     format: *const c_char,
     formatted: *const c_char,
-    format_ok: c_int,
 ) {
     let env = unsafe { &*(env as *const LogEnv) };
     let record = LogRecord {
@@ -79,11 +60,7 @@ extern "C" fn sink(
         status,
         category: lossy(category).unwrap_or_else(|| "<NULL>".into()),
         format: lossy(format),
-        text: if format_ok != 0 {
-            lossy(formatted)
-        } else {
-            None
-        },
+        text: lossy(formatted),
     };
     if let Ok(mut r) = env.records.lock() {
         r.push(record);
