@@ -310,7 +310,9 @@ macro_rules! get_set {
             let comp = unsafe { Comp::<M>::from_raw(c) };
             call(comp, F, |comp| {
                 // SAFETY: vr and value hold n elements each, value writable (the contract).
-                let (vrs, out) = unsafe { (slice(vr, n, "vr", F)?, slice_mut(value, n, "value", F)?) };
+                let (vrs, out) = unsafe {
+                    (slice(vr, n, "vr", F)?, slice_mut(value, n, "value", F)?)
+                };
                 ok(comp.instance.$get(vrs, out))
             })
         }
@@ -330,7 +332,9 @@ macro_rules! get_set {
             let comp = unsafe { Comp::<M>::from_raw(c) };
             call(comp, F, |comp| {
                 // SAFETY: vr and value hold n elements each (the contract).
-                let (vrs, values) = unsafe { (slice(vr, n, "vr", F)?, slice(value, n, "value", F)?) };
+                let (vrs, values) = unsafe {
+                    (slice(vr, n, "vr", F)?, slice(value, n, "value", F)?)
+                };
                 ok(comp.instance.$set(vrs, values))
             })
         }
