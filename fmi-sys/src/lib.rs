@@ -1,6 +1,6 @@
 //! The C side of FMI 2.0 Co-Simulation, declared once: the types of `fmi2TypesPlatform.h` and
 //! `fmi2FunctionTypes.h` under their C names, the status and enum codes, and one table of the 34
-//! functions ([`fmi2_functions!`] below), from which come
+//! functions (the private `fmi2_functions!` macro of this file), from which come
 //! - the function types `fmi2<Name>TYPE` (as the header's typedefs, as `unsafe extern "C"`
 //!   function pointers);
 //! - [`FMI2_FUNCTION_NAMES`], the symbol names, in the header's order;
