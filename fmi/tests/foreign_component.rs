@@ -5,16 +5,15 @@
 
 mod common;
 
-use std::ffi::{CString, c_int};
+use std::ffi::CString;
 
 use common::{Lag, U, Y};
 use serde::{Deserialize, Serialize};
 use srths_abi_tests::{LogEnv, abi_host_fmi2_logger};
+use srths_fmi::abi::sys::{fmi2CoSimulation, fmi2Error as ERROR, fmi2OK as OK, fmi2Terminated};
 use srths_fmi::abi::{self, CallbackFunctions, Component, FmuState};
 use srths_fmi::{Messages, Model, ModelInfo, Values, Variable};
 
-const OK: c_int = 0;
-const ERROR: c_int = 3;
 const H: f64 = 0.0078125;
 
 /// The test model under another identity: the same variables, the same behaviour, the same
@@ -70,7 +69,7 @@ impl Host {
         let c = unsafe {
             abi::instantiate::<M>(
                 c"inst".as_ptr(),
-                1,
+                fmi2CoSimulation,
                 guid.as_ptr(),
                 std::ptr::null(),
                 &*callbacks,
@@ -132,7 +131,7 @@ fn a_component_of_another_model_with_the_same_layout_is_refused() {
                 abi::serialized_fmu_state_size::<Twin>(c, st, &mut size)
             }),
             ("fmi2GetBooleanStatus", {
-                abi::get_boolean_status::<Twin>(c, 3, &mut flag)
+                abi::get_boolean_status::<Twin>(c, fmi2Terminated, &mut flag)
             }),
             ("fmi2Terminate", abi::terminate::<Twin>(c)),
         ]

@@ -4,6 +4,7 @@
 use std::ffi::c_int;
 use std::path::Path;
 
+use srths_abi_tests::ffi::{ERROR, OK};
 use srths_abi_tests::{Library, LogEnv, abi_host_fmi2_logger};
 
 #[test]
@@ -13,7 +14,7 @@ fn the_c_logger_formats_its_arguments_like_printf() {
         abi_host_fmi2_logger(
             env.as_env_ptr(),
             c"inst".as_ptr(),
-            3,
+            ERROR,
             c"logStatusError".as_ptr(),
             c"%d items, %s, 100%% done".as_ptr(),
             42 as c_int,
@@ -22,7 +23,7 @@ fn the_c_logger_formats_its_arguments_like_printf() {
         abi_host_fmi2_logger(
             env.as_env_ptr(),
             c"inst".as_ptr(),
-            0,
+            OK,
             c"logEvents".as_ptr(),
             std::ptr::null(),
         );
@@ -33,7 +34,7 @@ fn the_c_logger_formats_its_arguments_like_printf() {
     assert_eq!(log[0].format.as_deref(), Some("%d items, %s, 100%% done"));
     assert_eq!(
         (log[0].status, log[0].category.as_str()),
-        (3, "logStatusError")
+        (ERROR, "logStatusError")
     );
     assert_eq!(log[0].instance, "inst");
     assert_eq!((log[1].format.as_ref(), log[1].text.as_ref()), (None, None));
