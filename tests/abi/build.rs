@@ -1,16 +1,8 @@
-//! Compiles the test host's variadic fmi2CallbackLogger (`csrc/host_logger.c`) and generates,
-//! from the registry `fmus.toml`, `$OUT_DIR/fmus.rs` (the FMUs under test) and
+//! Generates, from the registry `fmus.toml`, `$OUT_DIR/fmus.rs` (the FMUs under test),
 //! `$OUT_DIR/cases.rs` (their test cases, from each entry's `[fmu.abi]` table) and
 //! `$OUT_DIR/generic_tests.rs` (a module of generic checks per FMU, run by tests/generic.rs).
 
 fn main() {
-    println!("cargo:rerun-if-changed=csrc/host_logger.c");
-    cc::Build::new()
-        .file("csrc/host_logger.c")
-        .warnings(true)
-        .extra_warnings(true)
-        .compile("abi_host_logger");
-
     // Each registered FMU's case, from the `[fmu.abi]` table of its entry, and one test module
     // per FMU running the generic checks (tests/generic.rs).
     let fmus = srths_registry::load_in_build_script();
