@@ -243,3 +243,27 @@ pub enum ImportError {
         function: &'static str,
     },
 }
+
+impl From<srths_fmi_schema::fmi2::Error> for ImportError {
+    /// The schema's validation and look-up errors, as the importer's variants with the same text.
+    fn from(e: srths_fmi_schema::fmi2::Error) -> Self {
+        use srths_fmi_schema::fmi2::Error as E;
+        match e {
+            E::Invalid { fmu, message } => ImportError::ModelDescription { fmu, message },
+            E::UnsupportedVersion { fmu, found } => ImportError::UnsupportedVersion { fmu, found },
+            E::NotCoSimulation { fmu } => ImportError::NotCoSimulation { fmu },
+            E::UnknownVariable { fmu, name } => ImportError::UnknownVariable { fmu, name },
+            E::WrongType {
+                fmu,
+                name,
+                expected,
+                found,
+            } => ImportError::WrongType {
+                fmu,
+                name,
+                expected,
+                found,
+            },
+        }
+    }
+}

@@ -12,7 +12,7 @@ use super::archive::{self, ArchiveLimits, MODEL_DESCRIPTION};
 use super::error::ImportError;
 use super::instance::Instance;
 use super::library::Library;
-use super::model_description::{ModelDescription, ValueReference, Variable};
+use srths_fmi_schema::fmi2::{ModelDescription, ValueReference, Variable};
 
 /// The platform folder and library suffix of FMI 2.0 binaries for the running target.
 #[cfg(all(target_os = "linux", target_pointer_width = "64"))]
@@ -280,27 +280,42 @@ impl Fmu {
 
     /// The variable called `name` (error names the variable and the FMU).
     pub fn variable(&self, name: &str) -> Result<&Variable, ImportError> {
-        self.shared.model_description().variable(name)
+        self.shared
+            .model_description()
+            .variable(name)
+            .map_err(ImportError::from)
     }
 
     /// Value reference of the Real variable `name`.
     pub fn real_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
-        self.shared.model_description().real_ref(name)
+        self.shared
+            .model_description()
+            .real_ref(name)
+            .map_err(ImportError::from)
     }
 
     /// Value reference of the Integer variable `name`.
     pub fn integer_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
-        self.shared.model_description().integer_ref(name)
+        self.shared
+            .model_description()
+            .integer_ref(name)
+            .map_err(ImportError::from)
     }
 
     /// Value reference of the Boolean variable `name`.
     pub fn boolean_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
-        self.shared.model_description().boolean_ref(name)
+        self.shared
+            .model_description()
+            .boolean_ref(name)
+            .map_err(ImportError::from)
     }
 
     /// Value reference of the String variable `name`.
     pub fn string_ref(&self, name: &str) -> Result<ValueReference, ImportError> {
-        self.shared.model_description().string_ref(name)
+        self.shared
+            .model_description()
+            .string_ref(name)
+            .map_err(ImportError::from)
     }
 
     /// Creates a Co-Simulation instance (fmi2Instantiate, visible = false). `logging_on` asks the

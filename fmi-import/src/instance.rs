@@ -24,9 +24,9 @@ use super::ffi;
 use super::fmu::Shared;
 use super::library::{Functions, c_text};
 use super::logger::InstanceEnv;
-use super::model_description::{ModelDescription, ValueReference};
 use super::state::{Call, InstanceState};
 use super::trace::Trace;
+use srths_fmi_schema::fmi2::{ModelDescription, ValueReference};
 
 /// Booleans are converted between `bool` and `fmi2Boolean` through a stack buffer of this many
 /// values; longer slices are passed in several calls (each value is independent in FMI).

@@ -29,7 +29,6 @@ mod fmu;
 pub mod instance;
 mod library;
 mod logger;
-mod model_description;
 mod state;
 mod trace;
 
@@ -39,8 +38,10 @@ pub use error::{ImportError, LoggedMessages, Status};
 pub use fmu::{Fmu, UnpackedFmu};
 pub use instance::{FmuState, Instance, StatusKind};
 pub use logger::LOG_TARGET;
-pub use model_description::{
-    BaseUnit, Causality, CoSimulation, DefaultExperiment, Initial, ModelDescription,
+/// The model-description types are the schema crate's (`srths-fmi-schema`), shared with the
+/// exporter and the ABI test host.
+pub use srths_fmi_schema::fmi2::{
+    BaseUnit, Causality, CoSimulation, DefaultExperiment, Initial, LogCategory, ModelDescription,
     ModelStructure, NamingConvention, Unit, Unknown, ValueReference, Variability, Variable,
     VariableType,
 };

@@ -1,5 +1,7 @@
 //! Unit tests of modelDescription.xml parsing on handwritten fixtures.
 
+use std::collections::HashMap;
+
 use super::*;
 
 /// A description using every element kind the importer reads (plus some it must ignore).
@@ -72,7 +74,7 @@ const FULL: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 </fmiModelDescription>
 "#;
 
-fn parse(xml: &str) -> Result<ModelDescription, ImportError> {
+fn parse(xml: &str) -> Result<ModelDescription, Error> {
     ModelDescription::parse(xml, "fixture.fmu")
 }
 
@@ -705,15 +707,15 @@ fn the_committed_model_descriptions_parse_with_their_ranges() {
     let descriptions = [
         (
             "srths_structure",
-            include_str!("../../modelDescription/srths_structure/modelDescription.xml"),
+            include_str!("../../../modelDescription/srths_structure/modelDescription.xml"),
         ),
         (
             "srths_damper",
-            include_str!("../../modelDescription/srths_damper/modelDescription.xml"),
+            include_str!("../../../modelDescription/srths_damper/modelDescription.xml"),
         ),
         (
             "srths_controller",
-            include_str!("../../modelDescription/srths_controller/modelDescription.xml"),
+            include_str!("../../../modelDescription/srths_controller/modelDescription.xml"),
         ),
     ];
     let mut parsed = HashMap::new();
