@@ -1,11 +1,19 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.examples.Lag" guid="{e504d168-b226-23ca-8f3c-9dd90e4588f8}" description="First-order lag T dy/dt + y = K u (srths-fmi example)" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.examples.Lag" guid="{3e5f7393-4d31-7121-389e-2e43e83a0b9a}" description="First-order lag T dy/dt + y = K u (srths-fmi example)" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_example_lag" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
-    <Unit name="m"><BaseUnit m="1"/></Unit>
-    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
-    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
-    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life-cycle events and model information (initialisation, reset, solver statistics)"/>
@@ -15,31 +23,24 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stepSize="0.015625"/>
   <ModelVariables>
-    <!-- index 1 -->
     <ScalarVariable name="T" valueReference="0" description="Time constant, s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="5e-324" start="1.0"/>
     </ScalarVariable>
-    <!-- index 2 -->
     <ScalarVariable name="K" valueReference="1" description="Static gain from u to y, dimensionless" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <!-- index 3 -->
     <ScalarVariable name="y0" valueReference="2" description="Output at the start time, m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 4 -->
     <ScalarVariable name="omega_c" valueReference="3" description="Corner frequency 1/T, rad/s" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- index 5 -->
     <ScalarVariable name="u" valueReference="4" description="Input, m" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 6 -->
     <ScalarVariable name="y" valueReference="5" description="Output, m" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 7 -->
     <ScalarVariable name="dy" valueReference="6" description="Rate of change of the output, m/s" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>

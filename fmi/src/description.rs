@@ -1,211 +1,227 @@
 //! Generates a model's `modelDescription.xml` from its Rust variable table, so the two cannot
-//! drift apart. The GUID is derived from the rest of the description: any change of the
+//! drift apart: the table becomes a value of the FMI 2.0 schema (`srths-fmi-schema`), which is
+//! serialised. The GUID is derived from the rest of the description: any change of the
 //! interface (a name, a value reference, a start value, a unit, a flag) changes it.
 
-use std::fmt::Write;
-
 use sha2::{Digest, Sha256};
+use srths_fmi_schema::fmi2::{self as schema, IndexList, Value, xml};
 
 use crate::instance::LOG_CATEGORIES;
 use crate::model::Model;
 use crate::units;
-use crate::variable::{Causality, Initial, Kind, Variability};
+use crate::variable::{Causality, Initial, Kind, Variability, Variable};
 
 const GUID_PLACEHOLDER: &str = "@GUID@";
 
-/// Escapes text for an XML attribute value.
-fn esc(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
+impl From<Causality> for schema::Causality {
+    fn from(c: Causality) -> Self {
         match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
+            Causality::Parameter => schema::Causality::Parameter,
+            Causality::CalculatedParameter => schema::Causality::CalculatedParameter,
+            Causality::Input => schema::Causality::Input,
+            Causality::Output => schema::Causality::Output,
         }
     }
-    out
 }
 
-/// Formats a Real so that parsing it gives back the same bits (Rust's shortest round-trip form).
-fn real(x: f64) -> String {
-    format!("{x:?}")
+impl From<Variability> for schema::Variability {
+    fn from(v: Variability) -> Self {
+        match v {
+            Variability::Fixed => schema::Variability::Fixed,
+            Variability::Discrete => schema::Variability::Discrete,
+            Variability::Continuous => schema::Variability::Continuous,
+        }
+    }
 }
 
-fn body<M: Model>(guid: &str) -> String {
-    let info = M::INFO;
-    let vars = M::VARIABLES;
-    let mut x = String::new();
-    let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}" author="srths developers" version="{}" license="MIT OR Apache-2.0" generationTool="srths-fmi {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        esc(info.model_name),
-        esc(info.description),
-        esc(info.version),
-        env!("CARGO_PKG_VERSION"),
-    );
-    let _ = writeln!(
-        w,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        esc(info.model_identifier)
-    );
+impl From<Initial> for schema::Initial {
+    fn from(i: Initial) -> Self {
+        match i {
+            Initial::Exact => schema::Initial::Exact,
+            Initial::Calculated => schema::Initial::Calculated,
+        }
+    }
+}
+
+/// An attribute value from a typed one.
+fn attr<T: schema::Lexical>(value: T) -> Option<Value<T>> {
+    Some(Value::from(value))
+}
+
+/// The `<CoSimulation>` element: the model identifier and the layer's capabilities.
+fn co_simulation(model_identifier: &str) -> xml::CoSimulation {
+    xml::CoSimulation {
+        model_identifier: Some(model_identifier.to_owned()),
+        needs_execution_tool: attr(false),
+        can_handle_variable_communication_step_size: attr(true),
+        can_interpolate_inputs: attr(false),
+        max_output_derivative_order: attr(0),
+        can_run_asynchronuously: attr(false),
+        can_be_instantiated_only_once_per_process: attr(false),
+        can_not_use_memory_management_functions: attr(true),
+        can_get_and_set_fmu_state: attr(true),
+        can_serialize_fmu_state: attr(true),
+        provides_directional_derivative: attr(false),
+    }
+}
+
+/// `<UnitDefinitions>`: every unit the table uses, sorted by name, with its SI exponents.
+fn unit_definitions(vars: &[Variable]) -> Option<xml::UnitDefinitions> {
     let mut used: Vec<&str> = vars.iter().filter_map(|v| v.unit).collect();
     used.sort_unstable();
     used.dedup();
-    if !used.is_empty() {
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for u in used {
+    let exponent = |e: i32| (e != 0).then(|| Value::from(e));
+    let units: Vec<xml::Unit> = used
+        .into_iter()
+        .map(|u| {
             let b = units::lookup(u).expect("check_table verified every unit");
-            let mut attrs = String::new();
-            for (name, e) in [
-                ("kg", b.kg),
-                ("m", b.m),
-                ("s", b.s),
-                ("A", b.a),
-                ("rad", b.rad),
-            ] {
-                if e != 0 {
-                    let _ = write!(attrs, r#" {name}="{e}""#);
-                }
+            xml::Unit {
+                name: Some(u.to_owned()),
+                base_unit: Some(xml::BaseUnit {
+                    kg: exponent(b.kg),
+                    m: exponent(b.m),
+                    s: exponent(b.s),
+                    a: exponent(b.a),
+                    rad: exponent(b.rad),
+                    ..Default::default()
+                }),
             }
-            let _ = writeln!(
-                w,
-                r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#,
-                esc(u)
-            );
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
-    }
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, description) in LOG_CATEGORIES {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            esc(description)
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let _ = writeln!(
-        w,
-        r#"  <DefaultExperiment startTime="0.0" stepSize="{}"/>"#,
-        real(info.default_step)
-    );
-    let _ = writeln!(w, "  <ModelVariables>");
-    for (i, v) in vars.iter().enumerate() {
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        };
-        let variability = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        };
-        let initial = match v.initial {
-            Some(Initial::Exact) => r#" initial="exact""#,
-            Some(Initial::Calculated) => r#" initial="calculated""#,
-            None => "",
-        };
-        let _ = writeln!(w, "    <!-- index {} -->", i + 1);
-        let _ = writeln!(
-            w,
-            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{causality}" variability="{variability}"{initial}>"#,
-            esc(v.name),
-            v.vr,
-            esc(v.description)
-        );
-        let mut attrs = String::new();
-        match v.kind {
-            Kind::Real(start) => {
-                if let Some(u) = v.unit {
-                    let _ = write!(attrs, r#" unit="{}""#, esc(u));
-                }
-                let (lo, hi) = v.range.xml_bounds();
-                if let Some(lo) = lo {
-                    let _ = write!(attrs, r#" min="{}""#, real(lo));
-                }
-                if let Some(hi) = hi {
-                    let _ = write!(attrs, r#" max="{}""#, real(hi));
-                }
-                if let Some(s) = start {
-                    let _ = write!(attrs, r#" start="{}""#, real(s));
-                }
-            }
-            Kind::Integer(start) => {
-                let (lo, hi) = v.range.xml_bounds();
-                if let Some(lo) = lo {
-                    let _ = write!(attrs, r#" min="{}""#, lo.ceil() as i64);
-                }
-                if let Some(hi) = hi {
-                    let _ = write!(attrs, r#" max="{}""#, hi.floor() as i64);
-                }
-                if let Some(s) = start {
-                    let _ = write!(attrs, r#" start="{s}""#);
-                }
-            }
-            Kind::Boolean(start) => {
-                if let Some(s) = start {
-                    let _ = write!(attrs, r#" start="{s}""#);
-                }
-            }
-            Kind::String(start) => {
-                if let Some(s) = start {
-                    let _ = write!(attrs, r#" start="{}""#, esc(s));
-                }
-            }
-        }
-        let _ = writeln!(w, "      <{}{attrs}/>", v.type_name());
-        let _ = writeln!(w, "    </ScalarVariable>");
-    }
-    let _ = writeln!(w, "  </ModelVariables>");
-    let _ = writeln!(w, "  <ModelStructure>");
-    let index = |vr: u32| vars.iter().position(|v| v.vr == vr).expect("checked") + 1;
-    let outputs: Vec<usize> = (0..vars.len())
-        .filter(|&i| vars[i].causality == Causality::Output)
-        .collect();
-    if !outputs.is_empty() {
-        let _ = writeln!(w, "    <Outputs>");
-        for &i in &outputs {
-            let deps: Vec<String> = vars[i]
-                .depends_on
-                .iter()
-                .map(|&d| index(d).to_string())
-                .collect();
-            let _ = writeln!(
-                w,
-                r#"      <Unknown index="{}" dependencies="{}"/>"#,
-                i + 1,
-                deps.join(" ")
-            );
-        }
-        let _ = writeln!(w, "    </Outputs>");
-    }
-    // Initial unknowns (FMI 2.0, 2.2.8): the outputs and calculated parameters with
-    // initial="calculated"; their dependencies on the knowns are not declared (all knowns).
-    let initial: Vec<usize> = (0..vars.len())
-        .filter(|&i| {
-            matches!(
-                vars[i].causality,
-                Causality::Output | Causality::CalculatedParameter
-            ) && vars[i].initial == Some(Initial::Calculated)
         })
         .collect();
-    if !initial.is_empty() {
-        let _ = writeln!(w, "    <InitialUnknowns>");
-        for &i in &initial {
-            let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, i + 1);
+    (!units.is_empty()).then_some(xml::UnitDefinitions { units })
+}
+
+/// A `<ScalarVariable>` with its type element: unit, range (the table's [`crate::Range`] as
+/// inclusive `min`/`max`) and start value.
+fn scalar_variable(v: &Variable) -> xml::ScalarVariable {
+    let (lo, hi) = v.range.xml_bounds();
+    let mut sv = xml::ScalarVariable {
+        name: Some(v.name.to_owned()),
+        value_reference: attr(v.vr),
+        description: Some(v.description.to_owned()),
+        causality: attr(v.causality.into()),
+        variability: attr(v.variability.into()),
+        initial: v.initial.map(|i| Value::from(schema::Initial::from(i))),
+        ..Default::default()
+    };
+    match v.kind {
+        Kind::Real(start) => {
+            sv.real = Some(xml::Real {
+                unit: v.unit.map(str::to_owned),
+                min: lo.map(Value::from),
+                max: hi.map(Value::from),
+                start: start.map(Value::from),
+                ..Default::default()
+            })
         }
-        let _ = writeln!(w, "    </InitialUnknowns>");
+        Kind::Integer(start) => {
+            sv.integer = Some(xml::Integer {
+                min: lo.map(|lo| Value::from(lo.ceil() as i32)),
+                max: hi.map(|hi| Value::from(hi.floor() as i32)),
+                start: start.map(Value::from),
+                ..Default::default()
+            })
+        }
+        Kind::Boolean(start) => {
+            sv.boolean = Some(xml::Boolean {
+                start: start.map(Value::from),
+                ..Default::default()
+            })
+        }
+        Kind::String(start) => {
+            sv.string = Some(xml::StringType {
+                start: start.map(str::to_owned),
+                ..Default::default()
+            })
+        }
     }
-    let _ = writeln!(w, "  </ModelStructure>");
-    let _ = writeln!(w, "</fmiModelDescription>");
-    x
+    sv
+}
+
+/// `<ModelStructure>`: every output with its direct feedthrough (indices are 1-based table
+/// positions), and the initial unknowns (FMI 2.0, 2.2.8): the outputs and calculated parameters
+/// with initial="calculated"; their dependencies on the knowns are not declared (all knowns).
+fn model_structure(vars: &[Variable]) -> xml::ModelStructure {
+    let index = |vr: u32| vars.iter().position(|v| v.vr == vr).expect("checked") + 1;
+    let unknowns =
+        |list: Vec<xml::Unknown>| (!list.is_empty()).then_some(xml::Unknowns { unknowns: list });
+    let outputs = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| xml::Unknown {
+            index: attr(i + 1),
+            dependencies: Some(IndexList(
+                v.depends_on
+                    .iter()
+                    .map(|&d| Value::from(index(d)))
+                    .collect(),
+            )),
+            dependencies_kind: None,
+        })
+        .collect();
+    let initial = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            ) && v.initial == Some(Initial::Calculated)
+        })
+        .map(|(i, _)| xml::Unknown {
+            index: attr(i + 1),
+            ..Default::default()
+        })
+        .collect();
+    xml::ModelStructure {
+        outputs: unknowns(outputs),
+        derivatives: None,
+        initial_unknowns: unknowns(initial),
+    }
+}
+
+/// The model description of `M` as a schema value, with the given GUID.
+pub fn document<M: Model>(guid: &str) -> xml::FmiModelDescription {
+    let info = M::INFO;
+    let vars = M::VARIABLES;
+    xml::FmiModelDescription {
+        fmi_version: Some("2.0".to_owned()),
+        model_name: Some(info.model_name.to_owned()),
+        guid: Some(guid.to_owned()),
+        description: Some(info.description.to_owned()),
+        author: Some("srths developers".to_owned()),
+        version: Some(info.version.to_owned()),
+        license: Some("MIT OR Apache-2.0".to_owned()),
+        generation_tool: Some(concat!("srths-fmi ", env!("CARGO_PKG_VERSION")).to_owned()),
+        variable_naming_convention: attr(schema::NamingConvention::Structured),
+        number_of_event_indicators: attr(0),
+        co_simulation: Some(co_simulation(info.model_identifier)),
+        unit_definitions: unit_definitions(vars),
+        log_categories: Some(xml::LogCategories {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|&(name, description)| xml::Category {
+                    name: Some(name.to_owned()),
+                    description: Some(description.to_owned()),
+                })
+                .collect(),
+        }),
+        default_experiment: Some(xml::DefaultExperiment {
+            start_time: attr(0.0),
+            step_size: attr(info.default_step),
+            ..Default::default()
+        }),
+        model_variables: Some(xml::ModelVariables {
+            variables: vars.iter().map(scalar_variable).collect(),
+        }),
+        model_structure: Some(model_structure(vars)),
+        ..Default::default()
+    }
+}
+
+fn body<M: Model>(guid: &str) -> String {
+    document::<M>(guid).to_xml()
 }
 
 /// The model's GUID: a UUID-formatted SHA-256 digest of its model description (GUID excluded).

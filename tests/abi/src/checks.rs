@@ -3,7 +3,7 @@
 
 use std::ffi::{CStr, c_char, c_int};
 
-use crate::description::VarType;
+use crate::description::{BaseType, Causality, HostLookups};
 use crate::ffi::{self, DISCARD, ERROR, FMI2_CS_FUNCTIONS, FmuState, OK};
 use crate::fmu::{Fmu, Instance, Options, exported_symbols, fmu};
 use crate::logger::{LogRecord, assert_escaped, assert_one_error};
@@ -32,24 +32,27 @@ impl Case {
     pub fn h(&self) -> f64 {
         self.fmu()
             .md
-            .default_step
+            .default_step()
             .expect("DefaultExperiment stepSize")
     }
 }
 
 /// Value references of the outputs of one type.
-fn outputs(f: &Fmu, ty: VarType) -> Vec<u32> {
-    f.md.select("output", ty).iter().map(|v| v.vr).collect()
+fn outputs(f: &Fmu, ty: BaseType) -> Vec<u32> {
+    f.md.select(Causality::Output, ty)
+        .iter()
+        .map(|v| v.value_reference)
+        .collect()
 }
 
 /// Every Real parameter with its start value.
 fn real_parameters(f: &Fmu) -> Vec<(String, u32, f64)> {
-    f.md.select("parameter", VarType::Real)
+    f.md.select(Causality::Parameter, BaseType::Real)
         .iter()
         .map(|v| {
             (
                 v.name.clone(),
-                v.vr,
+                v.value_reference,
                 v.real_start().expect("parameter start"),
             )
         })
@@ -83,17 +86,17 @@ pub fn initialize(inst: &Instance, params: &[(&str, f64)]) {
 pub fn output_bits(inst: &Instance) -> Vec<u64> {
     let f = inst.fmu;
     let mut bits: Vec<u64> = inst
-        .get_real(&outputs(f, VarType::Real))
+        .get_real(&outputs(f, BaseType::Real))
         .unwrap_or_else(|s| panic!("fmi2GetReal(outputs) gave {s}: {:#?}", inst.take_log()))
         .iter()
         .map(|x| x.to_bits())
         .collect();
     let ints = inst
-        .get_integer(&outputs(f, VarType::Integer))
+        .get_integer(&outputs(f, BaseType::Integer))
         .expect("Integer outputs");
     bits.extend(ints.iter().map(|&i| i as u32 as u64));
     let bools = inst
-        .get_boolean(&outputs(f, VarType::Boolean))
+        .get_boolean(&outputs(f, BaseType::Boolean))
         .expect("Boolean outputs");
     bits.extend(bools.iter().map(|&b| b as u32 as u64));
     bits
@@ -144,7 +147,7 @@ pub fn life_cycle(case: &Case) {
     ok(&inst, inst.setup(0.0), "fmi2SetupExperiment");
     ok(&inst, inst.enter_init(), "fmi2EnterInitializationMode");
     ok(&inst, inst.set_named(&params), "fmi2SetReal(parameters)");
-    for v in f.md.select("calculatedParameter", VarType::Real) {
+    for v in f.md.select(Causality::CalculatedParameter, BaseType::Real) {
         assert!(
             inst.real(&v.name).is_finite(),
             "{} in initialisation mode",
@@ -159,7 +162,7 @@ pub fn life_cycle(case: &Case) {
             "parameter {name} read back"
         );
     }
-    let n_real = outputs(f, VarType::Real).len();
+    let n_real = outputs(f, BaseType::Real).len();
     let first = run(&inst, case, 0, case.steps, 1.0);
     assert!(
         real_outputs_of(&first, n_real).all(f64::is_finite),
@@ -211,7 +214,7 @@ pub fn illegal_calls_are_rejected(case: &Case) {
     let h = case.h();
     let inst = Instance::new(f);
     inst.take_log();
-    let out = outputs(f, VarType::Real);
+    let out = outputs(f, BaseType::Real);
     // Instantiated.
     rejected(&inst, inst.do_step(0.0, h), &["fmi2DoStep", "Instantiated"]);
     rejected(
@@ -295,7 +298,7 @@ pub fn unknown_value_references_are_rejected(case: &Case) {
     initialize(&inst, &[]);
     inst.take_log();
     let bad = f.md.unknown_vr();
-    let out = outputs(f, VarType::Real)[0];
+    let out = outputs(f, BaseType::Real)[0];
     for vrs in [vec![bad], vec![out, u32::MAX]] {
         assert_eq!(inst.get_real(&vrs), Err(ERROR));
         assert_one_error(
@@ -343,16 +346,16 @@ pub fn wrong_types_are_rejected(case: &Case) {
     let inst = Instance::new(f);
     initialize(&inst, &[]);
     inst.take_log();
-    let out = f.md.select("output", VarType::Real)[0];
+    let out = f.md.select(Causality::Output, BaseType::Real)[0];
     let name = out.name.as_str();
-    assert_eq!(inst.get_integer(&[out.vr]), Err(ERROR));
+    assert_eq!(inst.get_integer(&[out.value_reference]), Err(ERROR));
     assert_one_error(
         &inst.take_log(),
         &["fmi2GetInteger", name, "Real", "not Integer"],
     );
-    assert_eq!(inst.get_boolean(&[out.vr]), Err(ERROR));
+    assert_eq!(inst.get_boolean(&[out.value_reference]), Err(ERROR));
     assert_one_error(&inst.take_log(), &["fmi2GetBoolean", name, "not Boolean"]);
-    get_string_rejects_a_real(&inst, out.vr, name);
+    get_string_rejects_a_real(&inst, out.value_reference, name);
     let input = inst.vr(case.inputs[0].0);
     rejected(
         &inst,
@@ -370,10 +373,10 @@ pub fn wrong_types_are_rejected(case: &Case) {
     for v in
         f.md.variables
             .iter()
-            .filter(|v| v.ty == Some(VarType::Integer))
+            .filter(|v| v.variable_type.base_type() == BaseType::Integer)
     {
         assert_eq!(
-            inst.get_real(&[v.vr]),
+            inst.get_real(&[v.value_reference]),
             Err(ERROR),
             "GetReal of Integer {}",
             v.name
@@ -448,7 +451,7 @@ pub fn null_pointers_are_rejected(case: &Case) {
     initialize(&inst, &[]);
     inst.take_log();
     let c = inst.c;
-    let out = outputs(f, VarType::Real)[0];
+    let out = outputs(f, BaseType::Real)[0];
     let input = inst.vr(case.inputs[0].0);
     let null_vr: *const u32 = std::ptr::null();
     unsafe {
@@ -636,23 +639,19 @@ pub fn out_of_range_parameters_are_rejected(case: &Case) {
     ok(&inst, inst.enter_init(), "fmi2EnterInitializationMode");
     inst.take_log();
     for &name in case.positive_parameters {
-        let start = f.md.variable(name).real_start().expect("start");
+        let start = f.md.var(name).real_start().expect("start");
         for x in [0.0, -0.0, -1e-300, -start, -1.0] {
             let s = inst.set_named(&[(name, x)]);
             rejected(&inst, s, &["fmi2SetReal", name, "outside"]);
         }
         assert_eq!(inst.real(name), start);
     }
-    for v in f.md.select("parameter", VarType::Real) {
-        let bound = |key: &str| -> f64 {
-            let text = v
-                .attrs
-                .get(key)
-                .unwrap_or_else(|| panic!("{}: parameter {} declares no {key}", f.name, v.name));
-            text.parse()
-                .unwrap_or_else(|e| panic!("{} {key}={text}: {e}", v.name))
+    for v in f.md.select(Causality::Parameter, BaseType::Real) {
+        let bound = |bound: Option<f64>, key: &str| -> f64 {
+            bound.unwrap_or_else(|| panic!("{}: parameter {} declares no {key}", f.name, v.name))
         };
-        let (min, max) = (bound("min"), bound("max"));
+        let (min, max) = v.real_range();
+        let (min, max) = (bound(min, "min"), bound(max, "max"));
         let start = v.real_start().expect("start");
         assert!(
             min <= start && start <= max,
@@ -662,18 +661,18 @@ pub fn out_of_range_parameters_are_rejected(case: &Case) {
         for (x, dir) in [(min, -1), (max, 1)] {
             ok(
                 &inst,
-                inst.set_real(&[v.vr], &[x]),
+                inst.set_real(&[v.value_reference], &[x]),
                 &format!("{} = {x}", v.name),
             );
             let outside = next_double(x, dir);
-            let s = inst.set_real(&[v.vr], &[outside]);
+            let s = inst.set_real(&[v.value_reference], &[outside]);
             rejected(&inst, s, &["fmi2SetReal", &v.name, "outside"]);
         }
         // (No read-back here: a get in initialisation mode builds the model, which a bound
         // of one parameter with the start values of the others may not allow.)
         ok(
             &inst,
-            inst.set_real(&[v.vr], &[start]),
+            inst.set_real(&[v.value_reference], &[start]),
             "restore the start value",
         );
     }
@@ -847,7 +846,7 @@ pub fn unsupported_functions_are_errors(case: &Case) {
     inst.take_log();
     let x = inst.f();
     let c = inst.c;
-    let out = outputs(f, VarType::Real)[0];
+    let out = outputs(f, BaseType::Real)[0];
     let input = inst.vr(case.inputs[0].0);
     let order = 1;
     let mut v = 0.0;
@@ -1030,7 +1029,7 @@ pub fn debug_logging_honours_categories(case: &Case) {
     let s = inst.set_debug_logging(true, &["logEvents", "logNothing"]);
     rejected(&inst, s, &["fmi2SetDebugLogging", "logNothing"]);
     for c in &f.md.log_categories {
-        ok(&inst, inst.set_debug_logging(true, &[c]), c);
+        ok(&inst, inst.set_debug_logging(true, &[&c.name]), &c.name);
     }
     let quiet = Instance::with(
         f,
@@ -1263,7 +1262,7 @@ pub fn reset_restores_start_values(case: &Case) {
     let changed: Vec<(&str, f64)> = case
         .positive_parameters
         .iter()
-        .map(|&n| (n, 1.1 * f.md.variable(n).real_start().expect("start")))
+        .map(|&n| (n, 1.1 * f.md.var(n).real_start().expect("start")))
         .collect();
     initialize(&inst, &changed);
     let other = run(&inst, case, 0, case.steps, 1.0);
@@ -1279,7 +1278,7 @@ pub fn reset_restores_start_values(case: &Case) {
         );
     }
     for &(name, _, _) in case.inputs {
-        let start = f.md.variable(name).real_start().expect("input start");
+        let start = f.md.var(name).real_start().expect("input start");
         assert_eq!(
             inst.real(name).to_bits(),
             start.to_bits(),

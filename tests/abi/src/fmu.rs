@@ -5,7 +5,7 @@ use std::ffi::{CString, c_int, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::description::ModelDescription;
+use crate::description::{HostLookups, ModelDescription};
 use crate::ffi::{
     self, Boolean, CallbackFunctions, Component, FmuState, Library, Status, ValueReference,
 };
@@ -71,7 +71,8 @@ pub fn fmu(name: &str) -> &'static Fmu {
     ));
     let xml = std::fs::read_to_string(&md_path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", md_path.display()));
-    let md = ModelDescription::parse(&xml).unwrap_or_else(|e| panic!("{}: {e}", md_path.display()));
+    let md = ModelDescription::parse(&xml, &md_path.display().to_string())
+        .unwrap_or_else(|e| panic!("{}: {e}", md_path.display()));
     let f: &'static Fmu = Box::leak(Box::new(Fmu {
         name: name.to_owned(),
         lib,

@@ -11,7 +11,7 @@ pub mod ffi;
 pub mod fmu;
 pub mod logger;
 
-pub use description::{ModelDescription, ScalarVariable, VarType};
+pub use description::{BaseType, Causality, HostLookups, ModelDescription, Variable};
 pub use ffi::{CallbackFunctions, Component, FmuState, Library};
 pub use fmu::{FMUS, Fmu, Instance, Options, exported_symbols, fmu, workspace_root};
 pub use logger::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_escaped, assert_one_error};

@@ -2,7 +2,7 @@
 //! FMI host loads it. The checks are generic (see `srths_abi_tests::checks`).
 
 use srths_abi_tests::checks::{self, Case};
-use srths_abi_tests::{Instance, VarType};
+use srths_abi_tests::{BaseType, Instance};
 
 const CASE: Case = srths_abi_tests::cases::STRUCTURE;
 
@@ -11,7 +11,11 @@ srths_abi_tests::abi_checks!(CASE);
 #[test]
 fn no_string_variables_and_get_string_rejects_a_real() {
     let f = CASE.fmu();
-    assert!(f.md.variables.iter().all(|v| v.ty != Some(VarType::String)));
+    assert!(
+        f.md.variables
+            .iter()
+            .all(|v| v.variable_type.base_type() != BaseType::String)
+    );
     let inst = Instance::new(f);
     checks::initialize(&inst, &[]);
     inst.take_log();
