@@ -793,3 +793,82 @@ fn the_committed_model_descriptions_parse_with_their_ranges() {
         assert_eq!(v.integer_range(), (None, None), "{}", v.name);
     }
 }
+
+/// A description that meets the exporter rules of `check_fmi_rules`.
+const STRICT: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="g">
+  <CoSimulation modelIdentifier="m"/>
+  <ModelVariables>
+    <ScalarVariable name="p" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="1" causality="input"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="1" causality="input" variability="discrete"><Integer start="0"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="2" causality="output" initial="calculated"><Real/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="4" dependencies="2"/></Outputs>
+    <InitialUnknowns><Unknown index="4"/></InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"#;
+
+#[test]
+fn the_exporter_rules_name_the_variable_or_the_list_at_fault() {
+    parse(STRICT).unwrap().check_fmi_rules().unwrap();
+    let cases = [
+        (
+            (
+                r#"valueReference="1" causality="input">"#,
+                r#"valueReference="0" causality="input">"#,
+            ),
+            "variable 2 (u): value reference used twice for one type",
+        ),
+        (
+            (r#"<Real start="1"/>"#, "<Real/>"),
+            "variable 1 (p): causality/variability/initial/start not allowed by FMI 2.0",
+        ),
+        (
+            (r#"variability="discrete""#, r#"variability="continuous""#),
+            "variable 3 (n): only Real variables can be continuous",
+        ),
+        (
+            (r#"dependencies="2""#, r#"dependencies="1""#),
+            "output 4 depends on 1, not an input",
+        ),
+        (
+            (
+                r#"<Outputs><Unknown index="4" dependencies="2"/></Outputs>"#,
+                "",
+            ),
+            "ModelStructure/Outputs lists [], the outputs are [4]",
+        ),
+        (
+            (
+                r#"<InitialUnknowns><Unknown index="4"/></InitialUnknowns>"#,
+                "<InitialUnknowns/>",
+            ),
+            "ModelStructure/InitialUnknowns lists [], expected [4]",
+        ),
+    ];
+    for ((from, to), expected) in cases {
+        assert!(STRICT.contains(from), "fixture lacks {from}");
+        let md = parse(&STRICT.replacen(from, to, 1)).unwrap();
+        assert_eq!(
+            md.check_fmi_rules().unwrap_err().to_string(),
+            format!("FMU fixture.fmu: modelDescription.xml: {expected}")
+        );
+    }
+}
+
+#[test]
+fn a_document_read_is_written_back_with_its_values_as_written() {
+    let doc = xml::FmiModelDescription::from_xml(FULL, "fixture.fmu").unwrap();
+    let again = xml::FmiModelDescription::from_xml(&doc.to_xml(), "fixture.fmu").unwrap();
+    assert_eq!(again, doc);
+    // A bad value survives a round trip, for the validation pass to report.
+    let bad = full_with(r#"start="-1.5E3""#, r#"start="heavy""#);
+    let doc = xml::FmiModelDescription::from_xml(&bad, "fixture.fmu").unwrap();
+    assert!(doc.to_xml().contains(r#"start="heavy""#));
+    assert_eq!(
+        parse(&bad).unwrap_err(),
+        doc.validate("fixture.fmu").unwrap_err()
+    );
+}
