@@ -243,13 +243,26 @@ pub fn model_description<M: Model>() -> String {
     body::<M>(&guid::<M>())
 }
 
-/// Test helper for model crates: the variable table obeys the FMI rules and the committed
+/// Test helper for model crates: the variable table obeys the FMI rules, the generated
+/// description reads back through the schema as the value written and passes its validation
+/// and exporter rules, and the committed
 /// `modelDescription/<modelIdentifier>/modelDescription.xml` (found from the model crate's
 /// manifest folder, `env!("CARGO_MANIFEST_DIR")`) equals the generated one.
 pub fn assert_model_consistent<M: Model>(crate_dir: &str) {
+    let name = M::INFO.model_name;
     if let Err(e) = crate::variable::check_table(M::VARIABLES) {
-        panic!("{}: {e}", M::INFO.model_name);
+        panic!("{name}: {e}");
     }
+    let written = document::<M>(&guid::<M>());
+    let read = xml::FmiModelDescription::from_xml(&written.to_xml(), name)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        read == written,
+        "{name}: the description does not read back as written"
+    );
+    read.validate(name)
+        .and_then(|md| md.check_fmi_rules())
+        .unwrap_or_else(|e| panic!("{e}"));
     let path = std::path::Path::new(crate_dir)
         .join("../modelDescription")
         .join(M::INFO.model_identifier)
