@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="srths.examples.Lag" guid="{3e5f7393-4d31-7121-389e-2e43e83a0b9a}" description="First-order lag T dy/dt + y = K u (srths-fmi example)" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="srths.examples.Lag" guid="{d78200d0-3738-5b21-e304-022c3f342312}" description="First-order lag T dy/dt + y = K u (srths-fmi example)" author="srths developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="srths-fmi 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="srths_example_lag" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -24,13 +24,13 @@
   <DefaultExperiment startTime="0.0" stepSize="0.015625"/>
   <ModelVariables>
     <ScalarVariable name="T" valueReference="0" description="Time constant, s" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="5e-324" start="1.0"/>
+      <Real unit="s" min="1e-6" max="1000000.0" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="K" valueReference="1" description="Static gain from u to y, dimensionless" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0"/>
+      <Real min="-1000000.0" max="1000000.0" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="y0" valueReference="2" description="Output at the start time, m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="omega_c" valueReference="3" description="Corner frequency 1/T, rad/s" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s"/>

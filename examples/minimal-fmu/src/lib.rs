@@ -83,13 +83,15 @@ srths_fmi::variables! {
     // `Lag::from_values` fills every field of `Lag` from the parameter that names it
     // (`=> field`): a field no parameter names, or a parameter naming no field, fails the build.
     params Lag;
-    /// Time constant T (s): a parameter, strictly positive (the layer rejects 0, negative and
-    /// non-finite values when they are set).
-    pub T => t = parameter("T", 1.0, Some("s"), Range::Positive, "Time constant, s");
-    /// Static gain K (dimensionless): a parameter, any finite value.
-    pub K => k = parameter("K", 1.0, None, Range::Any, "Static gain from u to y, dimensionless");
+    /// Time constant T (s): a parameter. Every Real parameter declares its physical range: the
+    /// layer rejects values outside it (and non-finite ones) when they are set, and the model
+    /// description carries it as min and max, so hosts see it too (the C-ABI checks of
+    /// tests/abi test both bounds of every parameter of a registered FMU).
+    pub T => t = parameter("T", 1.0, Some("s"), Range::Between(1e-6, 1e6), "Time constant, s");
+    /// Static gain K (dimensionless): a parameter.
+    pub K => k = parameter("K", 1.0, None, Range::Between(-1e6, 1e6), "Static gain from u to y, dimensionless");
     /// Initial output y0 (m): a parameter.
-    pub Y0 => y = parameter("y0", 0.0, Some("m"), Range::Any, "Output at the start time, m");
+    pub Y0 => y = parameter("y0", 0.0, Some("m"), Range::Between(-1e6, 1e6), "Output at the start time, m");
     /// Corner frequency 1/T (rad/s): a calculated parameter, computed from T at initialisation.
     pub OMEGA_C = calculated_parameter("omega_c", Some("rad/s"), "Corner frequency 1/T, rad/s");
     /// Input u (m), held constant over each communication step.
