@@ -329,6 +329,7 @@ impl Fmu {
             .shared
             .model_description()
             .co_simulation
+            .capabilities
             .can_be_instantiated_only_once_per_process;
         let previous = self.shared.live_instances.fetch_add(1, Ordering::AcqRel);
         if only_once && previous > 0 {

@@ -41,9 +41,9 @@ pub use logger::{LOG_TARGET, LogSink, srths_fmi2_logger};
 /// The model-description types are the schema crate's (`srths-fmi-schema`), shared with the
 /// exporter and the ABI test host.
 pub use srths_fmi_schema::fmi2::{
-    BaseUnit, Causality, CoSimulation, DefaultExperiment, Initial, LogCategory, ModelDescription,
-    ModelStructure, NamingConvention, Unit, Unknown, ValueReference, Variability, Variable,
-    VariableType,
+    BaseUnit, Capabilities, Causality, CoSimulation, DefaultExperiment, Initial, LogCategory,
+    ModelDescription, ModelStructure, NamingConvention, Unit, Unknown, ValueReference, Variability,
+    Variable, VariableType,
 };
 pub use state::{Call, InstanceState};
 pub use trace::{TRACE_TARGET, TRACE_VAR};

@@ -4,55 +4,23 @@
 
 mod common;
 
-use std::ffi::{CStr, CString, c_char, c_int};
+use std::ffi::{CStr, c_char, c_int};
 
 use common::{
-    COUNT_START, ECHO, FROZEN, HOLD, K, LABEL, Lag, MODE, SETTLED, STEPS, TAG, TAU, U, Y,
+    COUNT_START, ECHO, FROZEN, HOLD, Host, K, LABEL, Lag, MODE, SETTLED, STEPS, TAG, TAU, U, Y,
 };
-use srths_abi_tests::{LogEnv, LogRecord, abi_host_fmi2_logger, assert_escaped, assert_one_error};
-use srths_fmi::abi::{self, CallbackFunctions, Component, FmuState};
+use srths_abi_tests::{LogRecord, assert_escaped, assert_one_error};
+use srths_fmi::abi::sys::{
+    fmi2Error as ERROR, fmi2Fatal as FATAL, fmi2OK as OK, fmi2Warning as WARNING,
+};
+use srths_fmi::abi::{self, FmuState};
 
-const OK: c_int = 0;
-const WARNING: c_int = 1;
-const ERROR: c_int = 3;
-const FATAL: c_int = 4;
 const H: f64 = 0.0078125;
 
-/// One instance of the test model, instantiated through `abi::instantiate`.
-struct Host {
-    c: Component,
-    env: Box<LogEnv>,
-    _callbacks: Box<CallbackFunctions>,
-}
-
 impl Host {
+    /// One instance of the test model, instantiated through `abi::instantiate`.
     fn new() -> Host {
-        let env = LogEnv::new();
-        let callbacks = Box::new(CallbackFunctions {
-            logger: Some(abi_host_fmi2_logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: env.as_env_ptr(),
-        });
-        let guid = CString::new(srths_fmi::guid::<Lag>()).expect("no NUL");
-        let c = unsafe {
-            abi::instantiate::<Lag>(
-                c"lag".as_ptr(),
-                1,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*callbacks,
-                0,
-                1,
-            )
-        };
-        assert!(!c.is_null(), "{:#?}", env.take());
-        Host {
-            c,
-            env,
-            _callbacks: callbacks,
-        }
+        Host::instantiate::<Lag>(c"lag")
     }
 
     /// The messages so far, each checked to have reached the printf-style logger escaped.

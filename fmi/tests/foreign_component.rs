@@ -5,13 +5,10 @@
 
 mod common;
 
-use std::ffi::CString;
-
-use common::{Lag, U, Y};
+use common::{Host, Lag, U, Y};
 use serde::{Deserialize, Serialize};
-use srths_abi_tests::{LogEnv, abi_host_fmi2_logger};
-use srths_fmi::abi::sys::{fmi2CoSimulation, fmi2Error as ERROR, fmi2OK as OK, fmi2Terminated};
-use srths_fmi::abi::{self, CallbackFunctions, Component, FmuState};
+use srths_fmi::abi::sys::{fmi2Error as ERROR, fmi2OK as OK, fmi2Terminated};
+use srths_fmi::abi::{self, Component, FmuState};
 use srths_fmi::{Messages, Model, ModelInfo, Values, Variable};
 
 const H: f64 = 0.0078125;
@@ -48,47 +45,17 @@ impl Model for Twin {
     }
 }
 
-/// One initialised instance of `M` with its callbacks and log.
-struct Host {
-    c: Component,
-    env: Box<LogEnv>,
-    _callbacks: Box<CallbackFunctions>,
-}
-
 impl Host {
+    /// One initialised instance of `M` with its callbacks and log.
     fn new<M: Model>() -> Host {
-        let env = LogEnv::new();
-        let callbacks = Box::new(CallbackFunctions {
-            logger: Some(abi_host_fmi2_logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: env.as_env_ptr(),
-        });
-        let guid = CString::new(srths_fmi::guid::<M>()).expect("no NUL");
-        let c = unsafe {
-            abi::instantiate::<M>(
-                c"inst".as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*callbacks,
-                0,
-                1,
-            )
-        };
-        assert!(!c.is_null(), "{:#?}", env.take());
+        let host = Host::instantiate::<M>(c"inst");
         unsafe {
-            assert_eq!(abi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-            assert_eq!(abi::enter_initialization_mode::<M>(c), OK);
-            assert_eq!(abi::exit_initialization_mode::<M>(c), OK);
+            assert_eq!(abi::setup_experiment::<M>(host.c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(abi::enter_initialization_mode::<M>(host.c), OK);
+            assert_eq!(abi::exit_initialization_mode::<M>(host.c), OK);
         }
-        env.take();
-        Host {
-            c,
-            env,
-            _callbacks: callbacks,
-        }
+        host.env.take();
+        host
     }
 
     /// Sets u, steps from `t`, returns y (fmi2OK asserted), as model `M`.

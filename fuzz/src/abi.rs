@@ -19,13 +19,20 @@ use std::ffi::{CString, c_char, c_int};
 
 use arbitrary::{Arbitrary, Unstructured};
 use srths_abi_tests::{LogEnv, abi_host_fmi2_logger, assert_escaped};
+use srths_fmi::abi::sys::{
+    fmi2CoSimulation as CO_SIMULATION, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2OK as OK,
+    fmi2PendingStatus, fmi2Terminated,
+};
 use srths_fmi::abi::{self, CallbackFunctions, Component, FmuState};
 use srths_fmi::{Causality, Kind, Model};
 
-const OK: c_int = 0;
-const CO_SIMULATION: c_int = 1;
-/// fmi2LastSuccessfulTime / fmi2Terminated, the kinds the status getters answer.
-const STATUS_KINDS: [c_int; 4] = [0, 1, 2, 3];
+/// Every fmi2StatusKind, for the status getters.
+const STATUS_KINDS: [c_int; 4] = [
+    fmi2DoStepStatus,
+    fmi2PendingStatus,
+    fmi2LastSuccessfulTime,
+    fmi2Terminated,
+];
 /// At most this many calls per input (keeps one execution short).
 const MAX_CALLS: usize = 32;
 /// At most this many `DoStep` calls (any step size) per input: one step may legitimately take

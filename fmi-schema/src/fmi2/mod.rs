@@ -21,8 +21,8 @@ pub mod xml;
 
 pub use error::Error;
 pub use model::{
-    BaseType, BaseUnit, CoSimulation, DefaultExperiment, LogCategory, ModelDescription,
-    ModelStructure, Unit, Unknown, ValueReference, Variable, VariableType,
+    BaseType, BaseUnit, Capabilities, CoSimulation, DefaultExperiment, LogCategory,
+    ModelDescription, ModelStructure, Unit, Unknown, ValueReference, Variable, VariableType,
 };
 pub use value::{IndexList, Lexical, Value};
 

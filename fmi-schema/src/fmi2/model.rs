@@ -41,11 +41,19 @@ pub struct ModelDescription {
     pub(super) by_name: HashMap<String, usize>,
 }
 
-/// The `<CoSimulation>` element: the model identifier and the capability flags (absent = false).
+/// The `<CoSimulation>` element: the model identifier and the capability flags.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoSimulation {
     /// Stem of the binary: `binaries/<platform>/<model_identifier>.so`.
     pub model_identifier: String,
+    /// The capability flags.
+    pub capabilities: Capabilities,
+}
+
+/// The capability flags of `<CoSimulation>` (FMI 2.0, section 4.3.1; absent = false, and
+/// `maxOutputDerivativeOrder` absent = 0): read by the importer, written by the exporter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Capabilities {
     /// `needsExecutionTool`.
     pub needs_execution_tool: bool,
     /// `canHandleVariableCommunicationStepSize`.
@@ -66,6 +74,65 @@ pub struct CoSimulation {
     pub can_serialize_fmu_state: bool,
     /// `providesDirectionalDerivative`.
     pub provides_directional_derivative: bool,
+}
+
+impl Capabilities {
+    /// Each attribute's name and value as the model description writes it, in the order of the
+    /// standard's table.
+    pub fn attributes(&self) -> [(&'static str, String); 10] {
+        [
+            ("needsExecutionTool", self.needs_execution_tool.to_string()),
+            (
+                "canHandleVariableCommunicationStepSize",
+                self.can_handle_variable_communication_step_size.to_string(),
+            ),
+            (
+                "canInterpolateInputs",
+                self.can_interpolate_inputs.to_string(),
+            ),
+            (
+                "maxOutputDerivativeOrder",
+                self.max_output_derivative_order.to_string(),
+            ),
+            (
+                "canRunAsynchronuously",
+                self.can_run_asynchronuously.to_string(),
+            ),
+            (
+                "canBeInstantiatedOnlyOncePerProcess",
+                self.can_be_instantiated_only_once_per_process.to_string(),
+            ),
+            (
+                "canNotUseMemoryManagementFunctions",
+                self.can_not_use_memory_management_functions.to_string(),
+            ),
+            (
+                "canGetAndSetFMUstate",
+                self.can_get_and_set_fmu_state.to_string(),
+            ),
+            (
+                "canSerializeFMUstate",
+                self.can_serialize_fmu_state.to_string(),
+            ),
+            (
+                "providesDirectionalDerivative",
+                self.provides_directional_derivative.to_string(),
+            ),
+        ]
+    }
+
+    /// One attribute as XML, `name="value"` (for messages that cite a flag).
+    ///
+    /// # Panics
+    /// If `name` is not one of [`Capabilities::attributes`] (a typo in the caller's source).
+    pub fn xml_attribute(&self, name: &str) -> String {
+        let (name, value) = self
+            .attributes()
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .unwrap_or_else(|| panic!("{name} is not a capability flag"));
+        format!("{name}=\"{value}\"")
+    }
 }
 
 /// A `<Category>` of `<LogCategories>`.

@@ -102,12 +102,18 @@ fn header_attributes_and_co_simulation_flags() {
     assert_eq!(md.variable_naming_convention, NamingConvention::Structured);
     assert_eq!(md.model_identifier(), "demo");
     let cs = &md.co_simulation;
-    assert!(cs.can_handle_variable_communication_step_size);
-    assert!(cs.can_get_and_set_fmu_state, "\"1\" is a true xs:boolean");
-    assert!(!cs.can_serialize_fmu_state);
-    assert!(!cs.can_interpolate_inputs, "absent flags are false");
-    assert!(!cs.can_be_instantiated_only_once_per_process);
-    assert_eq!(cs.max_output_derivative_order, 2);
+    assert!(cs.capabilities.can_handle_variable_communication_step_size);
+    assert!(
+        cs.capabilities.can_get_and_set_fmu_state,
+        "\"1\" is a true xs:boolean"
+    );
+    assert!(!cs.capabilities.can_serialize_fmu_state);
+    assert!(
+        !cs.capabilities.can_interpolate_inputs,
+        "absent flags are false"
+    );
+    assert!(!cs.capabilities.can_be_instantiated_only_once_per_process);
+    assert_eq!(cs.capabilities.max_output_derivative_order, 2);
 }
 
 #[test]

@@ -14,8 +14,8 @@ use std::collections::HashMap;
 use std::fmt;
 
 use super::model::{
-    BaseUnit, CoSimulation, DefaultExperiment, LogCategory, ModelDescription, ModelStructure, Unit,
-    Unknown, ValueReference, Variable, VariableType,
+    BaseUnit, Capabilities, CoSimulation, DefaultExperiment, LogCategory, ModelDescription,
+    ModelStructure, Unit, Unknown, ValueReference, Variable, VariableType,
 };
 use super::value::{Lexical, Value};
 use super::{Causality, Error, NamingConvention, Variability, xml};
@@ -288,7 +288,7 @@ impl Checker<'_> {
         let flag = |value: &Option<Value<bool>>, name: &str| {
             self.flag(value, &format!("CoSimulation attribute {name}"))
         };
-        Ok(CoSimulation {
+        let capabilities = Capabilities {
             needs_execution_tool: flag(&cs.needs_execution_tool, "needsExecutionTool")?,
             can_handle_variable_communication_step_size: flag(
                 &cs.can_handle_variable_communication_step_size,
@@ -317,7 +317,10 @@ impl Checker<'_> {
                 &cs.provides_directional_derivative,
                 "providesDirectionalDerivative",
             )?,
+        };
+        Ok(CoSimulation {
             model_identifier,
+            capabilities,
         })
     }
 

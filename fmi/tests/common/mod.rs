@@ -4,7 +4,12 @@
 
 #![allow(dead_code)]
 
+use std::ffi::{CStr, CString};
+
 use serde::{Deserialize, Serialize};
+use srths_abi_tests::{LogEnv, abi_host_fmi2_logger};
+use srths_fmi::abi::sys::fmi2CoSimulation;
+use srths_fmi::abi::{self, CallbackFunctions, Component};
 use srths_fmi::{
     Boolean, Causality, Initial, Integer, Kind, Messages, Model, ModelInfo, Range, Real, Str,
     Values, Variability, Variable,
@@ -284,5 +289,47 @@ impl Model for Counter {
     fn do_step(&mut self, _: &Values, _: f64, _: f64, _: &mut Messages) -> Result<(), String> {
         self.n += 1;
         Ok(())
+    }
+}
+
+/// One instance made through `abi::instantiate`, as a host makes it: logging on, through the
+/// test host's variadic C logger into `env`.
+pub struct Host {
+    /// The component.
+    pub c: Component,
+    /// The messages logged.
+    pub env: Box<LogEnv>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl Host {
+    /// fmi2Instantiate of model `M` as `name` (asserted to succeed).
+    pub fn instantiate<M: Model>(name: &CStr) -> Host {
+        let env = LogEnv::new();
+        let callbacks = Box::new(CallbackFunctions {
+            logger: Some(abi_host_fmi2_logger),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: env.as_env_ptr(),
+        });
+        let guid = CString::new(srths_fmi::guid::<M>()).expect("no NUL");
+        let c = unsafe {
+            abi::instantiate::<M>(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &*callbacks,
+                0,
+                1,
+            )
+        };
+        assert!(!c.is_null(), "{:#?}", env.take());
+        Host {
+            c,
+            env,
+            _callbacks: callbacks,
+        }
     }
 }
