@@ -31,7 +31,13 @@ pub fn rk4_step<const N: usize>(
 /// rounding (relative 1e-9) is not split further.
 ///
 /// `h` must be positive and finite (the FMI layer rejects anything else before calling a model).
+#[inline]
 pub fn substeps(h: f64, max_dt: f64) -> (usize, f64) {
+    // A step of at most `max_dt` is one internal step: the count below is then 1 and h / 1 is
+    // h, so this shortcut gives the same numbers without the rounding call of every step.
+    if h <= max_dt {
+        return (1, h);
+    }
     let n = ((h / max_dt) * (1.0 - 1e-9)).ceil().max(1.0) as usize;
     (n, h / n as f64)
 }
