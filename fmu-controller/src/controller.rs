@@ -283,6 +283,24 @@ impl<'de> Deserialize<'de> for Controller {
     }
 }
 
+/// The names of [`Controller::checked`]'s values, in its order.
+const CHECKED: [&str; 8] = [
+    "the command u",
+    "the extrapolated reference r_hat",
+    "the estimate x_hat",
+    "the estimated velocity",
+    "the estimated disturbance",
+    "the predicted displacement",
+    "the predicted velocity",
+    "the predicted disturbance",
+];
+
+/// The error of a step after which `name` is `x`, not finite.
+#[cold]
+fn not_finite(name: &str, x: f64) -> String {
+    format!("{name} is {x}, not finite (the controller left its domain)")
+}
+
 impl Controller {
     /// A controller at rest (time 0, zero command, zero estimate) for validated parameters, with
     /// the default [`ConstrainedSolver::ActiveSet`].
@@ -357,23 +375,27 @@ impl Controller {
             self.state.next_instant += 1;
         }
         self.state.time = end;
-        let st = &self.state;
-        let named = [
-            ("the command u", st.command),
-            ("the extrapolated reference r_hat", st.r_hat),
-            ("the estimate x_hat", st.posterior[0]),
-            ("the estimated velocity", st.posterior[1]),
-            ("the estimated disturbance", st.posterior[2]),
-            ("the predicted displacement", st.prior[0]),
-            ("the predicted velocity", st.prior[1]),
-            ("the predicted disturbance", st.prior[2]),
-        ];
-        match named.iter().find(|(_, x)| !x.is_finite()) {
-            Some((name, x)) => Err(format!(
-                "{name} is {x}, not finite (the controller left its domain)"
-            )),
+        let checked = self.checked();
+        match checked.iter().position(|x| !x.is_finite()) {
             None => Ok(()),
+            Some(i) => Err(not_finite(CHECKED[i], checked[i])),
         }
+    }
+
+    /// The command and estimates a step must leave finite, named in [`CHECKED`].
+    #[inline]
+    fn checked(&self) -> [f64; 8] {
+        let st = &self.state;
+        [
+            st.command,
+            st.r_hat,
+            st.posterior[0],
+            st.posterior[1],
+            st.posterior[2],
+            st.prior[0],
+            st.prior[1],
+            st.prior[2],
+        ]
     }
 
     fn warn(&mut self, message: String) {
@@ -737,6 +759,19 @@ mod tests {
     fn controller_can_move_between_threads() {
         fn assert_send_sync<T: Send + Sync>() {}
         assert_send_sync::<Controller>();
+    }
+
+    #[test]
+    fn a_value_left_non_finite_by_a_step_is_named() {
+        let mut c = Controller::new(&ControllerParams::NOMINAL).unwrap();
+        let h = 1.0 / 4096.0;
+        c.step(0.0, 0.0, h).unwrap(); // the update at t = 0
+        c.state.r_hat = f64::NAN; // no update in the next step (the next one is at 4 h)
+        let e = c.step(0.0, 0.0, h).unwrap_err();
+        assert_eq!(
+            e,
+            "the extrapolated reference r_hat is NaN, not finite (the controller left its domain)"
+        );
     }
 
     #[test]
