@@ -52,6 +52,10 @@ struct UnitPlan {
     in_boolean: Exchange<bool>,
     /// Due every `decimation` ticks.
     decimation: Tick,
+    /// During a run: the next tick the unit is due at, and whether it is due at this one
+    /// (one comparison per unit and tick, not a division per unit and call).
+    next_due: Tick,
+    due: bool,
 }
 
 impl UnitPlan {
@@ -71,13 +75,22 @@ impl UnitPlan {
     }
 }
 
-/// A connection resolved to buffers: source slot, destination unit and input slot (both of
-/// the slot's type).
+/// A connection resolved to buffers of one type: source unit and output slot, destination
+/// unit and input slot.
 #[derive(Clone, Copy, Debug)]
 struct Route {
-    from: Slot,
+    from_unit: usize,
+    from_index: usize,
     unit: usize,
     index: usize,
+}
+
+/// The connections, one list per type (the loop copies each list without a type test).
+#[derive(Default)]
+struct Routes {
+    real: Vec<Route>,
+    integer: Vec<Route>,
+    boolean: Vec<Route>,
 }
 
 /// Recorded signals: `time` (s) and one column per probe, sampled at t_k, k = 0..=n.
@@ -220,7 +233,7 @@ fn clock(k: Tick, h: f64, ns: Option<f64>) -> f64 {
 pub struct Coupling {
     units: Vec<Box<dyn Substructure>>,
     plans: Vec<UnitPlan>,
-    routes: Vec<Route>,
+    routes: Routes,
     probes: Vec<Signal>,
     manipulations: Vec<Manipulation>,
 }
@@ -258,7 +271,7 @@ impl Coupling {
                 })
                 .collect(),
             units,
-            routes: Vec::with_capacity(connections.len()),
+            routes: Routes::default(),
             probes: probes.to_vec(),
             manipulations: Vec::new(),
         };
@@ -281,12 +294,25 @@ impl Coupling {
                 );
             }
             let plan = &mut c.plans[unit];
-            let index = match ty {
-                ValueType::Real => push(&mut plan.in_real, handle, f64::NAN),
-                ValueType::Integer => push(&mut plan.in_integer, handle, 0),
-                ValueType::Boolean => push(&mut plan.in_boolean, handle, false),
+            let (index, routes) = match ty {
+                ValueType::Real => (
+                    push(&mut plan.in_real, handle, f64::NAN),
+                    &mut c.routes.real,
+                ),
+                ValueType::Integer => {
+                    (push(&mut plan.in_integer, handle, 0), &mut c.routes.integer)
+                }
+                ValueType::Boolean => (
+                    push(&mut plan.in_boolean, handle, false),
+                    &mut c.routes.boolean,
+                ),
             };
-            c.routes.push(Route { from, unit, index });
+            routes.push(Route {
+                from_unit: from.unit,
+                from_index: from.index,
+                unit,
+                index,
+            });
         }
         for p in probes {
             c.read_slot(&p.port)?;
@@ -399,25 +425,31 @@ impl Coupling {
         }
         let end = n_steps as Tick;
         let ns = whole_nanoseconds(h);
+        for plan in &mut self.plans {
+            plan.next_due = 0;
+        }
         for k in 0..end {
             let t = clock(k, h, ns);
-            timer.begin(k as usize)?;
-            self.read_due(k, t, timer)?;
-            self.show(observers, &mut watched, k, t);
-            for r in &self.routes {
-                let (src, i) = (r.from.unit, r.from.index);
-                let p = &mut self.plans;
-                match r.from.ty {
-                    ValueType::Real => {
-                        p[r.unit].in_real.values[r.index] = p[src].out_real.values[i]
-                    }
-                    ValueType::Integer => {
-                        p[r.unit].in_integer.values[r.index] = p[src].out_integer.values[i]
-                    }
-                    ValueType::Boolean => {
-                        p[r.unit].in_boolean.values[r.index] = p[src].out_boolean.values[i]
-                    }
+            for plan in &mut self.plans {
+                plan.due = plan.next_due == k;
+                if plan.due {
+                    plan.next_due = k + plan.decimation;
                 }
+            }
+            timer.begin(k as usize)?;
+            self.read_where(|plan| plan.due, t, timer)?;
+            self.show(observers, &mut watched, k, t);
+            let p = &mut self.plans;
+            for r in &self.routes.real {
+                p[r.unit].in_real.values[r.index] = p[r.from_unit].out_real.values[r.from_index];
+            }
+            for r in &self.routes.integer {
+                p[r.unit].in_integer.values[r.index] =
+                    p[r.from_unit].out_integer.values[r.from_index];
+            }
+            for r in &self.routes.boolean {
+                p[r.unit].in_boolean.values[r.index] =
+                    p[r.from_unit].out_boolean.values[r.from_index];
             }
             for m in &mut self.manipulations {
                 for (v, &(u, i)) in m.values.iter_mut().zip(&m.targets) {
@@ -429,19 +461,21 @@ impl Coupling {
                 }
             }
             timer.master();
+            // Each due unit is set, then stepped: its inputs were all routed above, so the
+            // order of the units' calls does not change what any unit sees (Jacobi).
             for (u, (unit, plan)) in self.units.iter_mut().zip(&self.plans).enumerate() {
-                if k.is_multiple_of(plan.decimation) && plan.has_inputs() {
-                    set_inputs(unit.as_mut(), plan).with_context(|| {
-                        format!("setting the inputs of {} at t = {t} s", unit.name())
-                    })?;
-                    timer.unit(u);
-                }
-            }
-            for (u, (unit, plan)) in self.units.iter_mut().zip(&self.plans).enumerate() {
-                if k.is_multiple_of(plan.decimation) {
+                if plan.due {
+                    if plan.has_inputs() {
+                        set_inputs(unit.as_mut(), plan).with_context(|| {
+                            format!("setting the inputs of {} at t = {t} s", unit.name())
+                        })?;
+                        timer.unit(u);
+                    }
                     let ticks = plan.decimation.min(end - k);
                     let h_k = match ns {
                         Some(_) => clock(k + ticks, h, ns) - t,
+                        // (the common case, d = 1: h itself, without the conversion)
+                        None if ticks == 1 => h,
                         None => ticks as f64 * h,
                     };
                     unit.step(t, h_k)
@@ -471,11 +505,6 @@ impl Coupling {
             }
             o.observe(k, t, values);
         }
-    }
-
-    /// Reads the outputs of the units due at tick `k`.
-    fn read_due<T: StepTimer>(&mut self, k: Tick, t: f64, timer: &mut T) -> Result<()> {
-        self.read_where(|plan| k.is_multiple_of(plan.decimation), t, timer)
     }
 
     fn read_where<T: StepTimer>(
