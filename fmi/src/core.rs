@@ -123,6 +123,11 @@ pub(crate) struct At {
     pub stage: Stage,
 }
 
+/// A set call the core refused, having changed nothing ([`Core::set`]; the reason is
+/// [`Core::set_refusal`]'s).
+#[derive(Debug)]
+pub(crate) struct Refused;
+
 /// Why a core operation did not complete.
 #[derive(Debug)]
 pub(crate) enum Fault {
@@ -578,21 +583,23 @@ impl<M: Model> Core<M> {
 
     /// Checks every (vr, value) pair first (type, causality, range), then writes them all with
     /// `write`, so that a rejected call writes nothing and the hot path never allocates.
-    /// `number` gives the value to check against the variable's range (None: no range).
+    /// `number` gives the value to check against the variable's range (None: no range). A
+    /// refusal is only marked here: the facade asks [`Self::set_refusal`] why, so that the
+    /// names a message needs are looked up on the cold path only.
     #[inline]
     pub(crate) fn set<T: Copy>(
         &mut self,
-        at: At,
+        stage: Stage,
         vrs: &[u32],
         xs: &[T],
         kind: &Kind,
         number: impl Fn(T) -> Option<f64>,
         write: impl Fn(&mut Values, usize, T),
-    ) -> Result<(), FmiError> {
+    ) -> Result<(), Refused> {
         if vrs.len() != xs.len() {
-            return Err(length_mismatch(at.function, vrs.len(), xs.len()));
+            return Err(Refused);
         }
-        let initialized = at.stage == Stage::Running;
+        let initialized = stage == Stage::Running;
         let tag = kind_tag(kind);
         let accepted = vrs.iter().zip(xs).all(|(&vr, &x)| {
             self.facts.slots.get(vr as usize).is_some_and(|s| {
@@ -606,12 +613,12 @@ impl<M: Model> Core<M> {
             })
         });
         if !accepted {
-            return Err(self.set_refusal(at, vrs, xs, kind, number));
+            return Err(Refused);
         }
         for (&vr, &x) in vrs.iter().zip(xs) {
             write(&mut self.s.values, vr as usize, x);
         }
-        if at.stage == Stage::Initializing {
+        if stage == Stage::Initializing {
             self.s.model_stale = true;
         }
         self.s.outputs_stale = true;
@@ -620,7 +627,7 @@ impl<M: Model> Core<M> {
 
     /// Why [`Self::set`] refuses: the first (vr, value) pair at fault, from the variable table.
     #[cold]
-    fn set_refusal<T: Copy>(
+    pub(crate) fn set_refusal<T: Copy>(
         &self,
         at: At,
         vrs: &[u32],
@@ -628,6 +635,9 @@ impl<M: Model> Core<M> {
         kind: &Kind,
         number: impl Fn(T) -> Option<f64>,
     ) -> FmiError {
+        if vrs.len() != xs.len() {
+            return length_mismatch(at.function, vrs.len(), xs.len());
+        }
         let initialized = at.stage == Stage::Running;
         for (&vr, &x) in vrs.iter().zip(xs) {
             let v = match self.variable(vr, kind, at.function) {

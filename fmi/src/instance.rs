@@ -17,7 +17,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::core::{At, Core, Fault, ModelFacts, Stage, State};
+use crate::core::{At, Core, Fault, ModelFacts, Refused, Stage, State};
 pub use crate::core::{Category, FmiError, LOG_CATEGORIES, LogRecord, Status};
 use crate::model::Model;
 use crate::state_codec;
@@ -560,12 +560,17 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         xs: &[T],
         kind: &Kind,
-        number: impl Fn(T) -> Option<f64>,
+        number: impl Fn(T) -> Option<f64> + Copy,
         write: impl Fn(&mut Values, usize, T),
     ) -> Result<(), FmiError> {
         self.check_call(call)?;
-        let at = self.at(call);
-        self.core.set(at, vrs, xs, kind, number, write)
+        match self
+            .core
+            .set(self.phase.stage(), vrs, xs, kind, number, write)
+        {
+            Ok(()) => Ok(()),
+            Err(Refused) => Err(self.core.set_refusal(self.at(call), vrs, xs, kind, number)),
+        }
     }
 
     /// fmi2GetReal.

@@ -430,14 +430,19 @@ impl Coupling {
         }
         for k in 0..end {
             let t = clock(k, h, ns);
-            for plan in &mut self.plans {
-                plan.due = plan.next_due == k;
-                if plan.due {
-                    plan.next_due = k + plan.decimation;
-                }
-            }
             timer.begin(k as usize)?;
-            self.read_where(|plan| plan.due, t, timer)?;
+            // Marks the units due at tick k (and when each is due next) and reads them.
+            self.read_where(
+                |plan| {
+                    plan.due = plan.next_due == k;
+                    if plan.due {
+                        plan.next_due = k + plan.decimation;
+                    }
+                    plan.due
+                },
+                t,
+                timer,
+            )?;
             self.show(observers, &mut watched, k, t);
             let p = &mut self.plans;
             for r in &self.routes.real {
@@ -492,6 +497,7 @@ impl Coupling {
         Ok(())
     }
 
+    #[inline(always)]
     fn show(
         &self,
         observers: &mut [&mut dyn Observer],
@@ -507,9 +513,10 @@ impl Coupling {
         }
     }
 
+    /// Reads the outputs of the units for which `due` (which may mark the plan) says so.
     fn read_where<T: StepTimer>(
         &mut self,
-        due: impl Fn(&UnitPlan) -> bool,
+        due: impl Fn(&mut UnitPlan) -> bool,
         t: f64,
         timer: &mut T,
     ) -> Result<()> {
