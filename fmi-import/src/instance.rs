@@ -426,7 +426,8 @@ impl Instance {
                 values,
             )
         };
-        self.finish(function, raw, mark, || {
+        // (`move`: the closure holds copies, so the hot path stores nothing for it.)
+        self.finish(function, raw, mark, move || {
             format!(
                 "vr = {references:?}, nvr = {}, value = {}",
                 references.len(),
@@ -600,7 +601,7 @@ impl Instance {
         let raw = unsafe {
             (self.functions().do_step)(self.component, t, h, fmi2_boolean(!may_roll_back))
         };
-        self.finish(FUNCTION, raw, mark, || {
+        self.finish(FUNCTION, raw, mark, move || {
             format!(
                 "currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}, \
                  noSetFMUStatePriorToCurrentPoint = {}",
