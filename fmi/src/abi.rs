@@ -299,6 +299,9 @@ macro_rules! get_set {
         ///
         /// # Safety
         /// The [module's contract](self#safety) for `c`, `vr` and `value` (`n` elements each).
+        // (Inlined into the exported symbol: it is its only caller, and a call per value access
+        // was 4 instructions on every get.)
+        #[inline(always)]
         pub unsafe fn $getter<M: Model>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
@@ -321,6 +324,7 @@ macro_rules! get_set {
         ///
         /// # Safety
         /// The [module's contract](self#safety) for `c`, `vr` and `value` (`n` elements each).
+        #[inline(always)]
         pub unsafe fn $setter<M: Model>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
@@ -564,6 +568,7 @@ not_provided! {
 ///
 /// # Safety
 /// The [module's contract](self#safety) for `c`.
+#[inline(always)]
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     t: fmi2Real,

@@ -66,14 +66,19 @@ impl Phase {
         }
     }
 
-    /// Where the phase is in the model's life cycle.
+    /// Where the phase is in the model's life cycle (a table indexed by the phase, which
+    /// compiles to one load where a `match` gave a jump table on every value access).
+    #[inline(always)]
     const fn stage(self) -> Stage {
-        match self {
-            Phase::Instantiated => Stage::Configuring,
-            Phase::Initialization => Stage::Initializing,
-            Phase::StepComplete => Stage::Running,
-            Phase::Terminated | Phase::Error | Phase::Fatal => Stage::Stopped,
-        }
+        const STAGES: [Stage; 6] = [
+            Stage::Configuring,  // Instantiated
+            Stage::Initializing, // Initialization
+            Stage::Running,      // StepComplete
+            Stage::Stopped,      // Terminated
+            Stage::Stopped,      // Error
+            Stage::Stopped,      // Fatal
+        ];
+        STAGES[self as usize]
     }
 }
 
@@ -719,6 +724,24 @@ impl Next {
         match self {
             Next::To(p) => Some(p),
             Next::Stay | Next::Restored | Next::Freed => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_phase_has_its_stage() {
+        for p in Phase::ALL {
+            let expected = match p {
+                Phase::Instantiated => Stage::Configuring,
+                Phase::Initialization => Stage::Initializing,
+                Phase::StepComplete => Stage::Running,
+                Phase::Terminated | Phase::Error | Phase::Fatal => Stage::Stopped,
+            };
+            assert_eq!(p.stage(), expected, "{p:?}");
         }
     }
 }

@@ -56,13 +56,21 @@ struct UnitPlan {
     /// (one comparison per unit and tick, not a division per unit and call).
     next_due: Tick,
     due: bool,
+    /// During a run: whether the unit has Real inputs, and Integer or Boolean inputs and
+    /// outputs (one test each per tick instead of one per list).
+    real_in: bool,
+    typed_in: bool,
+    typed_out: bool,
 }
 
 impl UnitPlan {
-    fn has_inputs(&self) -> bool {
-        !(self.in_real.handles.is_empty()
-            && self.in_integer.handles.is_empty()
-            && self.in_boolean.handles.is_empty())
+    /// Fixes the run's flags from the lists.
+    fn start(&mut self) {
+        self.next_due = 0;
+        self.real_in = !self.in_real.handles.is_empty();
+        self.typed_in = !(self.in_integer.handles.is_empty() && self.in_boolean.handles.is_empty());
+        self.typed_out =
+            !(self.out_integer.handles.is_empty() && self.out_boolean.handles.is_empty());
     }
 
     /// The value in `slot` as an f64 (Booleans as 0 or 1), for observers.
@@ -426,7 +434,7 @@ impl Coupling {
         let end = n_steps as Tick;
         let ns = whole_nanoseconds(h);
         for plan in &mut self.plans {
-            plan.next_due = 0;
+            plan.start();
         }
         for k in 0..end {
             let t = clock(k, h, ns);
@@ -470,7 +478,7 @@ impl Coupling {
             // order of the units' calls does not change what any unit sees (Jacobi).
             for (u, (unit, plan)) in self.units.iter_mut().zip(&self.plans).enumerate() {
                 if plan.due {
-                    if plan.has_inputs() {
+                    if plan.real_in || plan.typed_in {
                         set_inputs(unit.as_mut(), plan).with_context(|| {
                             format!("setting the inputs of {} at t = {t} s", unit.name())
                         })?;
@@ -554,24 +562,28 @@ fn push<T>(e: &mut Exchange<T>, handle: VarHandle, value: T) -> usize {
 
 fn get_outputs(unit: &mut dyn Substructure, plan: &mut UnitPlan) -> Result<()> {
     unit.get_outputs(&plan.out_real.handles, &mut plan.out_real.values)?;
-    if !plan.out_integer.handles.is_empty() {
-        unit.get_integers(&plan.out_integer.handles, &mut plan.out_integer.values)?;
-    }
-    if !plan.out_boolean.handles.is_empty() {
-        unit.get_booleans(&plan.out_boolean.handles, &mut plan.out_boolean.values)?;
+    if plan.typed_out {
+        if !plan.out_integer.handles.is_empty() {
+            unit.get_integers(&plan.out_integer.handles, &mut plan.out_integer.values)?;
+        }
+        if !plan.out_boolean.handles.is_empty() {
+            unit.get_booleans(&plan.out_boolean.handles, &mut plan.out_boolean.values)?;
+        }
     }
     Ok(())
 }
 
 fn set_inputs(unit: &mut dyn Substructure, plan: &UnitPlan) -> Result<()> {
-    if !plan.in_real.handles.is_empty() {
+    if plan.real_in {
         unit.set_inputs(&plan.in_real.handles, &plan.in_real.values)?;
     }
-    if !plan.in_integer.handles.is_empty() {
-        unit.set_integers(&plan.in_integer.handles, &plan.in_integer.values)?;
-    }
-    if !plan.in_boolean.handles.is_empty() {
-        unit.set_booleans(&plan.in_boolean.handles, &plan.in_boolean.values)?;
+    if plan.typed_in {
+        if !plan.in_integer.handles.is_empty() {
+            unit.set_integers(&plan.in_integer.handles, &plan.in_integer.values)?;
+        }
+        if !plan.in_boolean.handles.is_empty() {
+            unit.set_booleans(&plan.in_boolean.handles, &plan.in_boolean.values)?;
+        }
     }
     Ok(())
 }
