@@ -236,6 +236,21 @@ impl Instance {
             self.state = restored.unwrap_or_else(|| call.next(self.state, Status::Ok));
             return Ok(());
         }
+        self.finish_cold(call, raw, mark, arguments, restored)
+    }
+
+    /// Takes the closure by value, so that the hot path builds nothing for it: it is only
+    /// made into a `&dyn Fn` here, on the cold path.
+    #[cold]
+    #[inline(never)]
+    fn finish_cold(
+        &mut self,
+        call: Call,
+        raw: c_int,
+        mark: u64,
+        arguments: impl Fn() -> String,
+        restored: Option<InstanceState>,
+    ) -> Result<(), ImportError> {
         self.finish_slow(call, raw, mark, &arguments, restored)
     }
 
@@ -405,7 +420,7 @@ impl Instance {
 
     /// One array call `f(component, references, n, values)` with the length check and the
     /// status policy; no allocation on success.
-    #[inline]
+    #[inline(always)]
     fn transfer<P: Values>(
         &mut self,
         function: Call,
