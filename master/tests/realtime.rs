@@ -209,16 +209,37 @@ fn slow_steps_are_exactly_the_misses_and_stop_names_the_first() {
         "misses other than the slow steps in every try: {extra:?}"
     );
 
-    let mut p = Pacer::new(n, H, 2, OnMiss::Stop);
-    let e = slow_coupling(&chosen, n)
-        .run_timed(n, H, &mut p)
-        .unwrap_err()
-        .to_string();
+    // The stop names the first miss. A millisecond stolen by the host before step 40 makes an
+    // earlier miss, which stops the run there: such a try is repeated (at most 5), as above.
+    let mut stops = Vec::new();
+    for _ in 0..5 {
+        let mut p = Pacer::new(n, H, 2, OnMiss::Stop);
+        let e = slow_coupling(&chosen, n)
+            .run_timed(n, H, &mut p)
+            .unwrap_err()
+            .to_string();
+        let first = misses(&p).first().copied();
+        assert!(
+            e.starts_with(&format!("deadline missed at step {}", p.compute.len() - 1)),
+            "the stop names the step it stopped at: {e}"
+        );
+        assert_eq!(
+            first,
+            Some(p.compute.len() - 1),
+            "the run stopped at the first miss"
+        );
+        if e.starts_with("deadline missed at step 40 (t = 0.009765625 s): the step finished") {
+            assert_eq!(p.compute.len(), 41);
+            stops.clear();
+            break;
+        }
+        assert!(p.compute.len() < 41, "step 40 slept past its deadline: {e}");
+        stops.push(e);
+    }
     assert!(
-        e.starts_with("deadline missed at step 40 (t = 0.009765625 s): the step finished"),
-        "{e}"
+        stops.is_empty(),
+        "an earlier stop than step 40 in every try: {stops:?}"
     );
-    assert_eq!(p.compute.len(), 41, "the run stopped at the first miss");
 }
 
 #[test]
