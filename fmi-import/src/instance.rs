@@ -431,17 +431,27 @@ impl Instance {
     ) -> Result<(), ImportError> {
         self.check_lengths(function, references.len(), values_len)?;
         let mark = self.begin(function)?;
-        // SAFETY: component is live; `values` points to `values_len` == references.len()
-        // elements of the type the standard fixes for `f`.
-        let raw = unsafe {
-            f(
-                self.component,
-                references.as_ptr(),
-                references.len(),
-                values,
-            )
-        };
-        // (`move`: the closure holds copies, so the hot path stores nothing for it.)
+        if self.trace != Trace::Off {
+            return self.transfer_traced(function, f, references, values_len, values, mark);
+        }
+        let raw = self.call_array(f, references, values);
+        // Untraced, the arguments are never shown: nothing of them stays live past the call.
+        self.finish(function, raw, mark, String::new)
+    }
+
+    /// [`Self::transfer`] with the trace on: the call, then its trace line with the arguments.
+    #[cold]
+    #[inline(never)]
+    fn transfer_traced<P: Values>(
+        &mut self,
+        function: Call,
+        f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
+        references: &[ValueReference],
+        values_len: usize,
+        values: P,
+        mark: u64,
+    ) -> Result<(), ImportError> {
+        let raw = self.call_array(f, references, values);
         self.finish(function, raw, mark, move || {
             format!(
                 "vr = {references:?}, nvr = {}, value = {}",
@@ -449,6 +459,27 @@ impl Instance {
                 values.show(values_len)
             )
         })
+    }
+
+    /// `f(component, references, references.len(), values)`; the caller has checked that
+    /// `values` holds `references.len()` elements.
+    #[inline(always)]
+    fn call_array<P: Values>(
+        &self,
+        f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
+        references: &[ValueReference],
+        values: P,
+    ) -> c_int {
+        // SAFETY: component is live; `values` points to references.len() elements of the type
+        // the standard fixes for `f` (the callers' length check).
+        unsafe {
+            f(
+                self.component,
+                references.as_ptr(),
+                references.len(),
+                values,
+            )
+        }
     }
 
     /// fmi2SetReal; values in the variables' units. Does not allocate on success.
@@ -612,10 +643,10 @@ impl Instance {
     ) -> Result<(), ImportError> {
         const FUNCTION: Call = Call::DoStep;
         let mark = self.begin(FUNCTION)?;
-        // SAFETY: component is live.
-        let raw = unsafe {
-            (self.functions().do_step)(self.component, t, h, fmi2_boolean(!may_roll_back))
-        };
+        let raw = self.call_do_step(t, h, may_roll_back);
+        if self.trace == Trace::Off {
+            return self.finish(FUNCTION, raw, mark, String::new);
+        }
         self.finish(FUNCTION, raw, mark, move || {
             format!(
                 "currentCommunicationPoint = {t:?}, communicationStepSize = {h:?}, \
@@ -623,6 +654,12 @@ impl Instance {
                 !may_roll_back
             )
         })
+    }
+
+    #[inline(always)]
+    fn call_do_step(&self, t: f64, h: f64, may_roll_back: bool) -> c_int {
+        // SAFETY: component is live.
+        unsafe { (self.functions().do_step)(self.component, t, h, fmi2_boolean(!may_roll_back)) }
     }
 
     /// fmi2CancelStep (only meaningful for asynchronous stepping).
