@@ -84,6 +84,10 @@ pub struct Instance {
 // concurrent; `&mut self` on every call and the absence of `Sync` guarantee that.
 unsafe impl Send for Instance {}
 
+/// An array accessor fmi2Get/SetX: (component, value references, their count, values).
+type ArrayFn<P> =
+    unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int;
+
 impl Instance {
     pub(crate) fn new(
         shared: Arc<Shared>,
@@ -236,25 +240,11 @@ impl Instance {
             self.state = restored.unwrap_or_else(|| call.next(self.state, Status::Ok));
             return Ok(());
         }
-        self.finish_cold(call, raw, mark, arguments, restored)
+        self.finish_slow(call, raw, mark, arguments, restored)
     }
 
-    /// Takes the closure by value, so that the hot path builds nothing for it: it is only
-    /// made into a `&dyn Fn` here, on the cold path.
-    #[cold]
-    #[inline(never)]
-    fn finish_cold(
-        &mut self,
-        call: Call,
-        raw: c_int,
-        mark: u64,
-        arguments: impl Fn() -> String,
-        restored: Option<InstanceState>,
-    ) -> Result<(), ImportError> {
-        self.finish_slow(call, raw, mark, &arguments, restored)
-    }
-
-    /// [`Self::finish_into`] when the call did not return fmi2OK or the trace is on.
+    /// [`Self::finish_into`] when the call did not return fmi2OK or the trace is on. It takes
+    /// the closure by value, so that the hot path builds nothing for it.
     #[cold]
     #[inline(never)]
     fn finish_slow(
@@ -262,7 +252,7 @@ impl Instance {
         call: Call,
         raw: c_int,
         mark: u64,
-        arguments: &dyn Fn() -> String,
+        arguments: impl Fn() -> String,
         restored: Option<InstanceState>,
     ) -> Result<(), ImportError> {
         let status = Status::from_raw(raw);
@@ -424,7 +414,7 @@ impl Instance {
     fn transfer<P: Values>(
         &mut self,
         function: Call,
-        f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
+        f: ArrayFn<P>,
         references: &[ValueReference],
         values_len: usize,
         values: P,
@@ -445,7 +435,7 @@ impl Instance {
     fn transfer_traced<P: Values>(
         &mut self,
         function: Call,
-        f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
+        f: ArrayFn<P>,
         references: &[ValueReference],
         values_len: usize,
         values: P,
@@ -466,7 +456,7 @@ impl Instance {
     #[inline(always)]
     fn call_array<P: Values>(
         &self,
-        f: unsafe extern "C" fn(ffi::Fmi2Component, *const ValueReference, usize, P) -> c_int,
+        f: ArrayFn<P>,
         references: &[ValueReference],
         values: P,
     ) -> c_int {

@@ -18,7 +18,7 @@
 use std::ffi::{CString, c_char, c_int};
 
 use arbitrary::{Arbitrary, Unstructured};
-use srths_abi_tests::{LogEnv, abi_host_fmi2_logger, assert_escaped};
+use srths_abi_tests::{LogEnv, assert_escaped};
 use srths_fmi::abi::sys::{
     fmi2CoSimulation as CO_SIMULATION, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2OK as OK,
     fmi2PendingStatus, fmi2Terminated,
@@ -132,13 +132,7 @@ struct Host<M: Model> {
 impl<M: Model> Host<M> {
     fn new(name: &str) -> Option<Host<M>> {
         let env = LogEnv::new();
-        let callbacks = Box::new(CallbackFunctions {
-            logger: Some(abi_host_fmi2_logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: env.as_env_ptr(),
-        });
+        let callbacks = Box::new(srths_abi_tests::fmu::callbacks(&env, true, false));
         let guid = CString::new(srths_fmi::guid::<M>()).expect("a GUID has no NUL");
         let name = CString::new(name.replace('\0', "")).expect("NULs removed");
         let c = unsafe {

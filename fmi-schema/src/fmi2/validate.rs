@@ -79,6 +79,23 @@ impl Checker<'_> {
         }
     }
 
+    /// The typed value of an optional attribute; `message` says what is wrong with its text
+    /// when it does not parse.
+    fn typed<T: Lexical + Clone>(
+        &self,
+        value: &Option<Value<T>>,
+        message: impl Fn(&str) -> String,
+    ) -> Result<Option<T>, Error> {
+        value
+            .as_ref()
+            .map(|v| {
+                v.value()
+                    .cloned()
+                    .ok_or_else(|| self.error(message(v.text())))
+            })
+            .transpose()
+    }
+
     /// The typed value of an optional attribute; its text if it is not a `kind`.
     fn parse<T: Lexical + Clone>(
         &self,
@@ -86,14 +103,7 @@ impl Checker<'_> {
         what: &str,
         kind: &str,
     ) -> Result<Option<T>, Error> {
-        value
-            .as_ref()
-            .map(|v| {
-                v.value()
-                    .cloned()
-                    .ok_or_else(|| self.error(format!("{what} = \"{}\" is not {kind}", v.text())))
-            })
-            .transpose()
+        self.typed(value, |text| format!("{what} = \"{text}\" is not {kind}"))
     }
 
     fn real(&self, value: &Option<Value<f64>>, what: &str) -> Result<Option<f64>, Error> {
@@ -130,14 +140,7 @@ impl Checker<'_> {
         value: &Option<Value<T>>,
         what: &str,
     ) -> Result<Option<T>, Error> {
-        value
-            .as_ref()
-            .map(|v| {
-                v.value()
-                    .cloned()
-                    .ok_or_else(|| self.error(format!("{what} = \"{}\" is unknown", v.text())))
-            })
-            .transpose()
+        self.typed(value, |text| format!("{what} = \"{text}\" is unknown"))
     }
 
     /// Resolves min and max of `owner` (a Real or Integer element, `kind`): each is the own bound

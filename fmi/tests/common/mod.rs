@@ -7,7 +7,7 @@
 use std::ffi::{CStr, CString};
 
 use serde::{Deserialize, Serialize};
-use srths_abi_tests::{LogEnv, abi_host_fmi2_logger};
+use srths_abi_tests::LogEnv;
 use srths_fmi::abi::sys::fmi2CoSimulation;
 use srths_fmi::abi::{self, CallbackFunctions, Component};
 use srths_fmi::{
@@ -306,13 +306,7 @@ impl Host {
     /// fmi2Instantiate of model `M` as `name` (asserted to succeed).
     pub fn instantiate<M: Model>(name: &CStr) -> Host {
         let env = LogEnv::new();
-        let callbacks = Box::new(CallbackFunctions {
-            logger: Some(abi_host_fmi2_logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: env.as_env_ptr(),
-        });
+        let callbacks = Box::new(srths_abi_tests::fmu::callbacks(&env, true, false));
         let guid = CString::new(srths_fmi::guid::<M>()).expect("no NUL");
         let c = unsafe {
             abi::instantiate::<M>(
